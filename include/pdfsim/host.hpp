@@ -1,0 +1,47 @@
+// pdfsim/host.hpp - host-only helpers: buffer sizes and parameter checks for engines.
+#ifndef PDFSIM_HOST_HPP
+#define PDFSIM_HOST_HPP
+
+#include <pdfsim/pdfsim.hpp>
+
+#include <string>
+
+namespace pdfsim {
+
+// Bytes of per-pixel state an engine allocates for one frame of `width` x `height` pixels:
+// one reservoir buffer and one lobe-state buffer. Double them for ping-pong history.
+inline std::size_t reservoir_buffer_bytes(std::uint32_t width, std::uint32_t height)
+{
+    return std::size_t(width) * height * sizeof(PdfsimPackedReservoir);
+}
+inline std::size_t lobe_buffer_bytes(std::uint32_t width, std::uint32_t height)
+{
+    return std::size_t(width) * height * sizeof(PdfsimPackedLobeState);
+}
+
+// Checks a parameter block before it is uploaded; returns an empty string when valid, or a
+// message naming the first bad field and its allowed range.
+inline std::string validate_params(const PdfsimParams& p)
+{
+    auto finite = [](float x) { return std::isfinite(x); };
+    if (p.heuristic > PDFSIM_HEURISTIC_HYBRID) return "heuristic must be one of PDFSIM_HEURISTIC_* (0..5)";
+    if (p.normalization > PDFSIM_NORMALIZATION_PAIRWISE_SOFT) return "normalization must be one of PDFSIM_NORMALIZATION_* (0..2)";
+    if (p.acceptance > PDFSIM_ACCEPTANCE_HARD) return "acceptance must be PDFSIM_ACCEPTANCE_SOFT or _HARD";
+    if (p.hybrid_count > PDFSIM_HYBRID_COUNT_RESERVOIR) return "hybrid_count must be PDFSIM_HYBRID_COUNT_LOBE or _RESERVOIR";
+    if (!finite(p.normal_threshold) || p.normal_threshold < -1.0f || p.normal_threshold > 1.0f) return "normal_threshold must be a cosine in [-1, 1]";
+    if (!finite(p.depth_threshold) || p.depth_threshold < 0.0f) return "depth_threshold must be finite and >= 0";
+    if (!finite(p.vmf_beta) || p.vmf_beta < 0.0f) return "vmf_beta must be finite and >= 0";
+    if (!finite(p.vmf_alpha)) return "vmf_alpha must be finite (<= 0 turns smoothing off)";
+    if (!finite(p.estimator_cap) || p.estimator_cap < 1.0f || p.estimator_cap > PDFSIM_LOBE_MAX_COUNT - 1.0f)
+        return "estimator_cap must be in [1, 30.75] frames (the packed lobe state holds counts up to 31.75)";
+    if (!finite(p.history_cap) || p.history_cap < 0.0f) return "history_cap must be finite and >= 0";
+    if (p.initial_candidates < 1 || p.initial_candidates > PDFSIM_MAX_INITIAL_CANDIDATES) return "initial_candidates must be in [1, 64]";
+    if (p.spatial_samples > PDFSIM_MAX_SPATIAL_SAMPLES) return "spatial_samples must be in [0, 16]";
+    if (!finite(p.spatial_radius) || p.spatial_radius < 1.0f) return "spatial_radius must be >= 1 pixel";
+    if (p.estimator_sample > PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT) return "estimator_sample must be PDFSIM_ESTIMATOR_SAMPLE_SHARED or _INDEPENDENT";
+    return std::string();
+}
+
+}  // namespace pdfsim
+
+#endif  // PDFSIM_HOST_HPP

@@ -1,0 +1,56 @@
+// pdfsim/bridge.h - what the engine must provide before it includes the resampling stages.
+//
+// The stages (initial_sampling.h, temporal_resampling.h, spatial_resampling.h) call the engine
+// only through the functions declared here. The engine defines, *before* including
+// pdfsim/stages.h (or a single stage file):
+//   1. a struct named PdfsimBridgeSurface with whatever it needs to evaluate lighting at a
+//      pixel (position, normal, material, view direction ...);
+//   2. the macro PDFSIM_BRIDGE_SURFACE_DEFINED;
+// and defines the bodies of every function below, before or after the include. A missing body
+// is an error that names the function: a link error in C++, "No function definition (body)
+// found" in glslang. The engine implements the RTXDI-style split: pdfsim_ for what the SDK
+// owns, pdfsim_bridge_ for what the engine owns. See docs/api.md for a complete example.
+#ifndef PDFSIM_BRIDGE_H
+#define PDFSIM_BRIDGE_H
+#include "heuristics.h"
+#include "reservoir.h"
+
+#ifndef PDFSIM_BRIDGE_SURFACE_DEFINED
+#error "pdfsim: define struct PdfsimBridgeSurface and #define PDFSIM_BRIDGE_SURFACE_DEFINED before including the pdfsim resampling stages (see pdfsim/bridge.h)"
+#endif
+
+// Loads the surface seen through `pixel` in the current (previous_frame = false) or previous
+// frame's G-buffer. Returns false for sky, pixels outside the viewport or missing history; the
+// stage then skips the pixel. Must be cheap: the spatial pass calls it twice per neighbour.
+pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool previous_frame, PDFSIM_OUT(PdfsimBridgeSurface) surface);
+
+// The heuristics' view of a surface (normal, linear depth, roughness, albedo luminance).
+PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface surface);
+
+// Draws one initial candidate from the engine's source distribution with the uniform numbers
+// u in [0, 1)^3: writes the light index, the position on the light in [0, 1]^2 and source_pdf,
+// the candidate's density in the same measure as the target function (so target / source_pdf
+// is its RIS weight). Returns false when there is no light to sample.
+pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface surface, pdfsim_float3 u, PDFSIM_OUT(pdfsim_uint) light_id,
+                                       PDFSIM_OUT(pdfsim_float2) light_uv, PDFSIM_OUT(pdfsim_float) source_pdf);
+
+// The target function p^ >= 0 of a light sample at a surface, without visibility (e.g. the
+// luminance of BSDF * emitted radiance * geometry term). previous_frame selects the light's
+// pose of the previous frame (temporal MIS evaluates the history's own target with it).
+pdfsim_float pdfsim_bridge_target(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                  pdfsim_bool previous_frame);
+
+// The vector from the surface to the light sample's point (not normalized: its length is the
+// connection length, scene units), with the light's current or previous-frame pose.
+pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                          pdfsim_bool previous_frame);
+
+// One shadow ray from the surface to the light sample in the current frame: true when unoccluded.
+pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv);
+
+// The spatial pass's inputs at another pixel of the current frame: the reservoir after temporal
+// resampling and the pixel's mean-direction state. Return false when unavailable.
+pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir);
+pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLobeState) lobe);
+
+#endif  // PDFSIM_BRIDGE_H

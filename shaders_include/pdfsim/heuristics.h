@@ -1,0 +1,135 @@
+// pdfsim/heuristics.h - neighbour rejection heuristics, each an acceptance weight in [0, 1].
+//
+// The spatial pass multiplies a neighbour's confidence M by the weight (in the selection and
+// in the normalization), so 1 keeps the neighbour, 0 rejects it, and values between blend
+// [paper-notes.md s.3, second-hand reading of the paper]. The previous heuristics look at
+// geometry and material only; the PDF similarity compares the lobes of the normalized target
+// pdfs, which see visibility and the BSDF [Tokuyoshi 2023].
+#ifndef PDFSIM_HEURISTICS_H
+#define PDFSIM_HEURISTICS_H
+#include "direction_estimator.h"
+#include "params.h"
+
+// What the heuristics need to know about a surface; the bridge fills it from the G-buffer.
+struct PdfsimSurfaceInfo
+{
+    pdfsim_float3 normal;          // unit shading normal (world space)
+    pdfsim_float linear_depth;     // view-space depth, scene units, > 0
+    pdfsim_float roughness;        // linear (perceptual) roughness in [0, 1]
+    pdfsim_float albedo_luminance; // luminance of the diffuse albedo (or F0), [0, 1]
+};
+
+// Geometric test [Bitterli 2020; RTXDI; Falcor]: 1 when dot(n_a, n_b) >= normal_threshold and
+// |d_a - d_b| <= depth_threshold * max(d_a, d_b), else 0. Non-finite or non-positive depths and
+// zero normals reject.
+PDFSIM_FUNC pdfsim_float pdfsim_accept_geometric(PdfsimSurfaceInfo a, PdfsimSurfaceInfo b, pdfsim_float normal_threshold,
+                                                pdfsim_float depth_threshold)
+{
+    if (!(pdfsim_safe_length(a.normal) > 0.0f) || !(pdfsim_safe_length(b.normal) > 0.0f)) return 0.0f;
+    pdfsim_float3 na = pdfsim_safe_normalize(a.normal, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float3 nb = pdfsim_safe_normalize(b.normal, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float da = a.linear_depth;
+    pdfsim_float db = b.linear_depth;
+    if (!(pdfsim_is_finite(da) && pdfsim_is_finite(db) && da > 0.0f && db > 0.0f)) return 0.0f;
+    pdfsim_bool normal_ok = dot(na, nb) >= pdfsim_finite_or(normal_threshold, 1.0f);
+    pdfsim_bool depth_ok = abs(da - db) <= pdfsim_finite_or(depth_threshold, 0.0f) * max(da, db);
+    return (normal_ok && depth_ok) ? 1.0f : 0.0f;
+}
+
+// Material test [RTXDI sample]: 1 when the roughness differs by at most roughness_threshold
+// relative to the larger one and the albedo luminance by at most albedo_threshold, else 0.
+PDFSIM_FUNC pdfsim_float pdfsim_accept_material(PdfsimSurfaceInfo a, PdfsimSurfaceInfo b, pdfsim_float roughness_threshold,
+                                               pdfsim_float albedo_threshold)
+{
+    pdfsim_float ra = pdfsim_clamp_finite(a.roughness, 0.0f, 1.0f);
+    pdfsim_float rb = pdfsim_clamp_finite(b.roughness, 0.0f, 1.0f);
+    pdfsim_float la = pdfsim_clamp_finite(a.albedo_luminance, 0.0f, 1.0f);
+    pdfsim_float lb = pdfsim_clamp_finite(b.albedo_luminance, 0.0f, 1.0f);
+    pdfsim_bool rough_ok = abs(ra - rb) <= pdfsim_finite_or(roughness_threshold, 0.0f) * max(ra, rb);
+    pdfsim_bool albedo_ok = abs(la - lb) <= pdfsim_finite_or(albedo_threshold, 0.0f);
+    return (rough_ok && albedo_ok) ? 1.0f : 0.0f;
+}
+
+// Lin et al. 2022-style gating [ReSTIR PT / GRIS], read for direct lighting: a neighbour's
+// light sample is reused only if both surfaces are rough (roughness > lin_min_roughness), the
+// neighbour's connection to its light sample is longer than lin_min_distance (scene units;
+// near-field connections are unreliable), and the geometric test passes. `connection_length`
+// is the distance from this pixel's surface to the neighbour's light sample.
+PDFSIM_FUNC pdfsim_float pdfsim_accept_lin(PdfsimSurfaceInfo a, PdfsimSurfaceInfo b, pdfsim_float connection_length,
+                                          PdfsimParams p)
+{
+    pdfsim_float geo = pdfsim_accept_geometric(a, b, p.normal_threshold, p.depth_threshold);
+    pdfsim_bool rough = pdfsim_clamp_finite(a.roughness, 0.0f, 1.0f) > p.lin_min_roughness &&
+                        pdfsim_clamp_finite(b.roughness, 0.0f, 1.0f) > p.lin_min_roughness;
+    pdfsim_bool far_enough = pdfsim_finite_or(connection_length, 0.0f) > p.lin_min_distance;
+    return (rough && far_enough) ? geo : 0.0f;
+}
+
+// The PDF similarity of two lobes as used for rejection: both are smoothed with alpha, compared
+// exactly (or with the large-sharpness form when p.large_sharpness_approx != 0). In [0, 1].
+PDFSIM_FUNC pdfsim_float pdfsim_lobe_similarity(PdfsimVmf a, PdfsimVmf b, PdfsimParams p)
+{
+    PdfsimVmf sa = pdfsim_vmf_smooth(a, p.vmf_alpha);
+    PdfsimVmf sb = pdfsim_vmf_smooth(b, p.vmf_alpha);
+    return p.large_sharpness_approx != 0u ? pdfsim_vmf_similarity_large_sharpness(sa, sb) : pdfsim_vmf_similarity(sa, sb);
+}
+
+// PDF-similarity acceptance [Tokuyoshi 2023]: S^beta (soft) or S^beta > hard_threshold (hard).
+PDFSIM_FUNC pdfsim_float pdfsim_accept_similarity(PdfsimVmf a, PdfsimVmf b, PdfsimParams p)
+{
+    return pdfsim_vmf_acceptance(pdfsim_lobe_similarity(a, b, p), p.vmf_beta, p.acceptance == PDFSIM_ACCEPTANCE_HARD,
+                                 p.hard_threshold);
+}
+
+// Blend factor of the hybrid: c = clamp((min(n_a, n_b) - 1) / N0, 0, 1) [talk; N0 = 20 2nd-hand].
+// n is an accumulated count (frames or M); c = 0 at n = 1, so a fresh pixel uses the previous
+// heuristic only. N0 <= 0 or NaN gives c = 1 once both counts exceed 1.
+PDFSIM_FUNC pdfsim_float pdfsim_hybrid_factor(pdfsim_float n_a, pdfsim_float n_b, pdfsim_float count_scale)
+{
+    pdfsim_float n = min(pdfsim_sanitize_weight(n_a), pdfsim_sanitize_weight(n_b));
+    if (!(pdfsim_is_finite(count_scale) && count_scale > 0.0f)) return n > 1.0f ? 1.0f : 0.0f;
+    return pdfsim_clamp_finite((n - 1.0f) / count_scale, 0.0f, 1.0f);
+}
+
+// Hybrid weight lerp(previous, similarity, c).
+PDFSIM_FUNC pdfsim_float pdfsim_accept_hybrid(pdfsim_float previous, pdfsim_float similarity, pdfsim_float c)
+{
+    pdfsim_float a = pdfsim_clamp_finite(previous, 0.0f, 1.0f);
+    pdfsim_float b = pdfsim_clamp_finite(similarity, 0.0f, 1.0f);
+    return pdfsim_clamp_finite(pdfsim_lerp(a, b, pdfsim_clamp_finite(c, 0.0f, 1.0f)), 0.0f, 1.0f);
+}
+
+// Everything the dispatcher needs about one side of a comparison.
+struct PdfsimNeighborInfo
+{
+    PdfsimSurfaceInfo surface;
+    PdfsimLobeState lobe;
+    pdfsim_float reservoir_m;       // confidence M of the pixel's reservoir
+    pdfsim_float connection_length; // distance from the *other* pixel's surface to this pixel's
+                                    // light sample (Lin gating only), scene units
+};
+
+// The acceptance weight of neighbour b for pixel a under p.heuristic (PDFSIM_HEURISTIC_*).
+// An unknown heuristic value accepts (weight 1). Result in [0, 1].
+PDFSIM_FUNC pdfsim_float pdfsim_acceptance(PdfsimNeighborInfo a, PdfsimNeighborInfo b, PdfsimParams p)
+{
+    pdfsim_uint h = p.heuristic;
+    if (h == PDFSIM_HEURISTIC_NONE) return 1.0f;
+    pdfsim_float geo = pdfsim_accept_geometric(a.surface, b.surface, p.normal_threshold, p.depth_threshold);
+    if (h == PDFSIM_HEURISTIC_GEOMETRIC) return geo;
+    if (h == PDFSIM_HEURISTIC_MATERIAL)
+        return geo * pdfsim_accept_material(a.surface, b.surface, p.roughness_threshold, p.albedo_threshold);
+    if (h == PDFSIM_HEURISTIC_LIN) return pdfsim_accept_lin(a.surface, b.surface, b.connection_length, p);
+    if (h == PDFSIM_HEURISTIC_SIMILARITY || h == PDFSIM_HEURISTIC_HYBRID)
+    {
+        pdfsim_float s = pdfsim_accept_similarity(pdfsim_lobe_state_to_vmf(a.lobe), pdfsim_lobe_state_to_vmf(b.lobe), p);
+        if (h == PDFSIM_HEURISTIC_SIMILARITY) return s;
+        pdfsim_bool use_m = p.hybrid_count == PDFSIM_HYBRID_COUNT_RESERVOIR;
+        pdfsim_float na = use_m ? a.reservoir_m : a.lobe.count;
+        pdfsim_float nb = use_m ? b.reservoir_m : b.lobe.count;
+        return pdfsim_accept_hybrid(geo, s, pdfsim_hybrid_factor(na, nb, p.hybrid_count_scale));
+    }
+    return 1.0f;
+}
+
+#endif  // PDFSIM_HEURISTICS_H

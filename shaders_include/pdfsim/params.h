@@ -1,0 +1,130 @@
+// pdfsim/params.h - the one definition of the structs that cross the host/shader boundary.
+//
+// Layout rules (why): every member is a 32-bit scalar or a uint vector of 2/4 components,
+// so std140, std430, HLSL constant/structured buffers and C++ agree byte for byte with no
+// padding rules involved. include/pdfsim/pdfsim.hpp checks sizes and offsets with
+// static_assert and tests/gpu reads a PdfsimParams back on the GPU field by field.
+// PdfsimParams is 112 bytes: it fits the 128-byte push-constant minimum of Vulkan.
+#ifndef PDFSIM_PARAMS_H
+#define PDFSIM_PARAMS_H
+#include "platform.h"
+
+// PdfsimParams.heuristic: which rejection heuristic the spatial pass uses.
+PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_NONE = 0u;        // accept every neighbour
+PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_GEOMETRIC = 1u;   // normal and depth [Bitterli 2020, RTXDI]
+PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_MATERIAL = 2u;    // geometric and material [RTXDI sample]
+PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_LIN = 3u;         // geometric, roughness and edge length [Lin 2022]
+PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_SIMILARITY = 4u;  // vMF PDF similarity only [Tokuyoshi 2023]
+PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_HYBRID = 5u;      // similarity blended with geometric by count
+
+// PdfsimParams.normalization: how the spatial and temporal merges weight their inputs.
+PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_INV_M = 0u;          // 1/M, biased (the talk's setting)
+PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE = 1u;       // pairwise MIS, neighbour kept iff acceptance >= 0.5
+PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE_SOFT = 2u;  // pairwise MIS, acceptance scales confidence (unbiased)
+
+// PdfsimParams.acceptance: how a similarity S becomes an acceptance weight.
+PDFSIM_CONST pdfsim_uint PDFSIM_ACCEPTANCE_SOFT = 0u;  // weight S^beta
+PDFSIM_CONST pdfsim_uint PDFSIM_ACCEPTANCE_HARD = 1u;  // 1 if S^beta > hard_threshold else 0
+
+// PdfsimParams.hybrid_count: which accumulated count n drives the hybrid blend.
+PDFSIM_CONST pdfsim_uint PDFSIM_HYBRID_COUNT_LOBE = 0u;       // the estimator's own frame count
+PDFSIM_CONST pdfsim_uint PDFSIM_HYBRID_COUNT_RESERVOIR = 1u;  // the reservoir's confidence M
+
+// PdfsimParams.estimator_sample: which sample feeds the mean-direction estimator.
+PDFSIM_CONST pdfsim_uint PDFSIM_ESTIMATOR_SAMPLE_SHARED = 0u;       // the lighting's initial sample (no extra ray, correlated)
+PDFSIM_CONST pdfsim_uint PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT = 1u;  // own selection from the same candidates (similarity stream)
+
+// Upper bounds of the shader loops (the loops are bounded by these constants, then by the
+// runtime counts, so no loop is unbounded on the GPU).
+PDFSIM_CONST pdfsim_uint PDFSIM_MAX_INITIAL_CANDIDATES = 64u;
+PDFSIM_CONST pdfsim_uint PDFSIM_MAX_SPATIAL_SAMPLES = 16u;
+
+// Every tunable of the method. Units, defaults and sources are in docs/api.md and in the
+// comments; pdfsim_params_default() returns the defaults.
+struct PdfsimParams
+{
+    pdfsim_uint heuristic;          // PDFSIM_HEURISTIC_*; default HYBRID
+    pdfsim_uint normalization;      // PDFSIM_NORMALIZATION_*; default INV_M (the talk's setting)
+    pdfsim_uint acceptance;         // PDFSIM_ACCEPTANCE_*; default SOFT (notes s.8: hard was noisier)
+    pdfsim_uint hybrid_count;       // PDFSIM_HYBRID_COUNT_*; default LOBE (notes s.8)
+
+    pdfsim_float normal_threshold;  // cosine; accept when dot(n_a, n_b) >= it; 0.5 [RTXDI 3.0, Falcor]
+    pdfsim_float depth_threshold;   // relative; accept when |d_a - d_b| <= it * max(d_a, d_b); 0.1 [RTXDI]
+    pdfsim_float roughness_threshold;  // relative roughness difference allowed; 0.5 [RTXDI sample]
+    pdfsim_float albedo_threshold;  // absolute luminance difference allowed; 0.25 [RTXDI sample]
+
+    pdfsim_float lin_min_roughness; // linear roughness both surfaces must exceed; 0.2 [ReSTIR PT]
+    pdfsim_float lin_min_distance;  // scene units; shortest connection to the light sample; 0.1 [ReSTIR PT]
+    pdfsim_float vmf_alpha;         // sharpness of the smoothing lobe; 100 [2nd-hand]; <= 0 turns smoothing off
+    pdfsim_float vmf_beta;          // exponent on the similarity; 30 [model, notes s.8; 2nd-hand says 10]
+
+    pdfsim_float hard_threshold;    // S^beta threshold in HARD mode; 0.5 [notes s.8]
+    pdfsim_uint large_sharpness_approx;  // 1: spherical-Gaussian form of S [Iwasaki 2012]; default 0 (exact)
+    pdfsim_float hybrid_count_scale;  // N0 in c = clamp((min(n_a, n_b) - 1) / N0, 0, 1); 20 [talk, 2nd-hand]
+    pdfsim_float estimator_cap;     // history count cap of the estimator, frames; 20 [2nd-hand]; 1..60
+
+    pdfsim_float moving_light_lambda;  // lambda in exp(lambda (dot - 1)); 1000 [2nd-hand]; 0 turns it off
+    pdfsim_float history_cap;       // temporal M cap, in units of the current M; 20 [RTXDI]
+    pdfsim_uint initial_candidates; // RIS candidates per pixel, 1..PDFSIM_MAX_INITIAL_CANDIDATES; 32
+    pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4
+
+    pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30]
+    pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020]
+    pdfsim_uint estimator_sample;   // PDFSIM_ESTIMATOR_SAMPLE_*; default INDEPENDENT [talk]
+    pdfsim_uint frame_index;        // increments every frame; seeds the random streams
+
+    pdfsim_uint viewport_width;     // pixels; neighbours outside the viewport are skipped
+    pdfsim_uint viewport_height;    // pixels
+    pdfsim_uint reserved0;          // keeps the size a multiple of 16 bytes; write 0
+    pdfsim_uint reserved1;
+};
+
+// One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
+struct PdfsimPackedReservoir
+{
+    pdfsim_uint4 data;
+};
+
+// One mean-direction estimator state as stored per pixel: 8 bytes (see direction_estimator.h).
+struct PdfsimPackedLobeState
+{
+    pdfsim_uint2 data;
+};
+
+// The documented defaults of every PdfsimParams field (see the struct's comments for sources).
+// viewport_width/height and frame_index are 0: the engine sets them every frame.
+PDFSIM_FUNC PdfsimParams pdfsim_params_default()
+{
+    PdfsimParams p;
+    p.heuristic = PDFSIM_HEURISTIC_HYBRID;
+    p.normalization = PDFSIM_NORMALIZATION_INV_M;
+    p.acceptance = PDFSIM_ACCEPTANCE_SOFT;
+    p.hybrid_count = PDFSIM_HYBRID_COUNT_LOBE;
+    p.normal_threshold = 0.5f;
+    p.depth_threshold = 0.1f;
+    p.roughness_threshold = 0.5f;
+    p.albedo_threshold = 0.25f;
+    p.lin_min_roughness = 0.2f;
+    p.lin_min_distance = 0.1f;
+    p.vmf_alpha = 100.0f;
+    p.vmf_beta = 30.0f;
+    p.hard_threshold = 0.5f;
+    p.large_sharpness_approx = 0u;
+    p.hybrid_count_scale = 20.0f;
+    p.estimator_cap = 20.0f;
+    p.moving_light_lambda = 1000.0f;
+    p.history_cap = 20.0f;
+    p.initial_candidates = 32u;
+    p.spatial_samples = 4u;
+    p.spatial_radius = 30.0f;
+    p.visibility_reuse = 1u;
+    p.estimator_sample = PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
+    p.frame_index = 0u;
+    p.viewport_width = 0u;
+    p.viewport_height = 0u;
+    p.reserved0 = 0u;
+    p.reserved1 = 0u;
+    return p;
+}
+
+#endif  // PDFSIM_PARAMS_H

@@ -1,0 +1,150 @@
+// pdfsim/spatial_resampling.h - merges k neighbours' reservoirs into the pixel's, each
+// weighted by its rejection heuristic's acceptance weight.
+#ifndef PDFSIM_SPATIAL_RESAMPLING_H
+#define PDFSIM_SPATIAL_RESAMPLING_H
+#include "bridge.h"
+#include "rng.h"
+
+// Offset of neighbour j of k inside a disk of `radius` pixels: a golden-angle (Vogel) spiral,
+// a low-discrepancy set whose j-th point sits at radius * sqrt((j + 0.5) / k), rotated by
+// `rotation` (a per-pixel random angle in turns, [0, 1)). The offset is rounded to whole pixels
+// and pushed out of the centre pixel, so it is never (0, 0).
+PDFSIM_FUNC pdfsim_int2 pdfsim_spatial_offset(pdfsim_uint j, pdfsim_uint k, pdfsim_float radius, pdfsim_float rotation)
+{
+    pdfsim_float kk = pdfsim_float(max(k, 1u));
+    pdfsim_float rad = pdfsim_clamp_finite(radius, 1.0f, 4096.0f) * sqrt((pdfsim_float(j) + 0.5f) / kk);
+    pdfsim_float angle = PDFSIM_TWO_PI * (pdfsim_fract(pdfsim_clamp_finite(rotation, 0.0f, 1.0f) + pdfsim_float(j) * 0.381966011250105f));
+    pdfsim_float ox = floor(rad * cos(angle) + 0.5f);
+    pdfsim_float oy = floor(rad * sin(angle) + 0.5f);
+    if (ox == 0.0f && oy == 0.0f)
+    {
+        if (abs(cos(angle)) >= abs(sin(angle))) ox = cos(angle) >= 0.0f ? 1.0f : -1.0f;
+        else oy = sin(angle) >= 0.0f ? 1.0f : -1.0f;
+    }
+    return pdfsim_int2(pdfsim_int(ox), pdfsim_int(oy));
+}
+
+// Effective confidence of a neighbour with acceptance weight a and confidence m under the
+// normalization mode: 1/M and soft pairwise scale m by a; hard pairwise keeps m iff a >= 0.5.
+PDFSIM_FUNC pdfsim_float pdfsim_effective_confidence(pdfsim_float a, pdfsim_float m, pdfsim_uint normalization)
+{
+    pdfsim_float aa = pdfsim_clamp_finite(a, 0.0f, 1.0f);
+    pdfsim_float mm = pdfsim_sanitize_weight(m);
+    if (normalization == PDFSIM_NORMALIZATION_PAIRWISE) return aa >= 0.5f ? mm : 0.0f;
+    return aa * mm;
+}
+
+struct PdfsimSpatialResult
+{
+    PdfsimReservoir reservoir;   // merged reservoir (store it for shading and as next history)
+    pdfsim_uint neighbors_used;  // neighbours with a nonzero effective confidence
+    pdfsim_float acceptance_sum; // sum of the acceptance weights of the visited neighbours
+};
+
+// Spatial resampling of the pixel's reservoir `canonical` (after temporal resampling) with
+// p.spatial_samples neighbours (<= PDFSIM_MAX_SPATIAL_SAMPLES) within p.spatial_radius pixels.
+// Each neighbour's acceptance weight a = pdfsim_acceptance(...) under p.heuristic scales its
+// confidence (pdfsim_effective_confidence). Normalizations:
+//  - PDFSIM_NORMALIZATION_INV_M: weights p^_c(y_i) W_i M'_i and W = sum / (p^_c(y) sum M'):
+//    the talk's biased setting (a neighbour whose sample is occluded here still counts in M);
+//  - PDFSIM_NORMALIZATION_PAIRWISE(_SOFT): pairwise MIS with confidence weights. With
+//    M_n = sum_i M'_i:  m_i(y_i) = M'_i p^_i(y_i) / (M_n p^_i(y_i) + M_c p^_c(y_i)) and
+//    m_c(y_c) = sum_i (M'_i / M_n) M_c p^_c(y_c) / (M_n p^_i(y_c) + M_c p^_c(y_c)) (1 when M_n = 0).
+//    The weights sum to 1 for every sample whatever the M'_i, so the merge stays unbiased for
+//    any acceptance weights that do not depend on the merged samples (docs/math.md).
+// The lobe states are read, never changed: the estimate stays per pixel. Spatial random stream.
+PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canonical, PdfsimBridgeSurface surface,
+                                                         PdfsimLobeState lobe, pdfsim_uint2 pixel, PdfsimParams p)
+{
+    PdfsimRng rng = pdfsim_rng_init(pixel, p.frame_index, PDFSIM_RNG_STREAM_SPATIAL);
+    pdfsim_uint k = min(p.spatial_samples, PDFSIM_MAX_SPATIAL_SAMPLES);
+    pdfsim_float rotation = pdfsim_rng_next(rng);
+
+    PdfsimNeighborInfo self_info;
+    self_info.surface = pdfsim_bridge_surface_info(surface);
+    self_info.lobe = pdfsim_lobe_state_sanitize(lobe);
+    self_info.reservoir_m = pdfsim_sanitize_weight(canonical.M);
+    self_info.connection_length = 0.0f;
+
+    // Pass 1: which neighbours exist and how much each is accepted.
+    pdfsim_int2 nb_pixel[PDFSIM_MAX_SPATIAL_SAMPLES];
+    pdfsim_float nb_conf[PDFSIM_MAX_SPATIAL_SAMPLES];
+    pdfsim_float m_n = 0.0f;
+    PdfsimSpatialResult res;
+    res.neighbors_used = 0u;
+    res.acceptance_sum = 0.0f;
+    for (pdfsim_uint j = 0u; j < PDFSIM_MAX_SPATIAL_SAMPLES; ++j)
+    {
+        nb_pixel[j] = pdfsim_int2(0, 0);
+        nb_conf[j] = 0.0f;
+        if (j >= k) continue;
+        pdfsim_int2 off = pdfsim_spatial_offset(j, k, p.spatial_radius, rotation);
+        pdfsim_int2 q = pdfsim_int2(pdfsim_int(pixel.x) + off.x, pdfsim_int(pixel.y) + off.y);
+        nb_pixel[j] = q;
+        if (q.x < 0 || q.y < 0 || q.x >= pdfsim_int(p.viewport_width) || q.y >= pdfsim_int(p.viewport_height)) continue;
+        PdfsimBridgeSurface ns;
+        PdfsimReservoir nr;
+        PdfsimLobeState nl;
+        if (!pdfsim_bridge_load_surface(q, false, ns)) continue;
+        if (!pdfsim_bridge_load_reservoir(q, nr)) continue;
+        if (!pdfsim_bridge_load_lobe_state(q, nl)) nl = pdfsim_lobe_state_reset();
+        PdfsimNeighborInfo other;
+        other.surface = pdfsim_bridge_surface_info(ns);
+        other.lobe = pdfsim_lobe_state_sanitize(nl);
+        other.reservoir_m = pdfsim_sanitize_weight(nr.M);
+        other.connection_length = nr.light_id != PDFSIM_INVALID_LIGHT
+                                      ? pdfsim_safe_length(pdfsim_bridge_sample_vector(surface, nr.light_id, nr.light_uv, false))
+                                      : 0.0f;
+        pdfsim_float a = pdfsim_acceptance(self_info, other, p);
+        res.acceptance_sum += a;
+        nb_conf[j] = pdfsim_effective_confidence(a, nr.M, p.normalization);
+        m_n += nb_conf[j];
+        if (nb_conf[j] > 0.0f) res.neighbors_used += 1u;
+    }
+
+    // Pass 2: merge.
+    pdfsim_float mc = pdfsim_sanitize_weight(canonical.M);
+    pdfsim_bool c_has = canonical.light_id != PDFSIM_INVALID_LIGHT;
+    pdfsim_float tc_c = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, canonical.light_id, canonical.light_uv, false)) : 0.0f;
+    pdfsim_bool inv_m = p.normalization == PDFSIM_NORMALIZATION_INV_M;
+    PdfsimReservoir r = pdfsim_reservoir_empty();
+    pdfsim_float m_c_weight = 0.0f;  // pairwise: the canonical sample's MIS weight
+    for (pdfsim_uint j = 0u; j < PDFSIM_MAX_SPATIAL_SAMPLES; ++j)
+    {
+        if (j >= k) continue;
+        if (!(nb_conf[j] > 0.0f)) continue;
+        PdfsimBridgeSurface ns;
+        PdfsimReservoir nr;
+        if (!pdfsim_bridge_load_surface(nb_pixel[j], false, ns)) continue;
+        if (!pdfsim_bridge_load_reservoir(nb_pixel[j], nr)) continue;
+        pdfsim_bool n_has = nr.light_id != PDFSIM_INVALID_LIGHT;
+        pdfsim_float ti_c = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, nr.light_id, nr.light_uv, false)) : 0.0f;
+        if (inv_m)
+        {
+            pdfsim_reservoir_combine(r, nr, ti_c, nb_conf[j], nb_conf[j], pdfsim_rng_next(rng));
+            continue;
+        }
+        pdfsim_float ti_i = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(ns, nr.light_id, nr.light_uv, false)) : 0.0f;
+        pdfsim_float tc_i = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(ns, canonical.light_id, canonical.light_uv, false)) : 0.0f;
+        pdfsim_float di = m_n * ti_i + mc * ti_c;
+        pdfsim_float wi = di > 0.0f ? nb_conf[j] * ti_i / di : 0.0f;
+        pdfsim_float dc = m_n * tc_i + mc * tc_c;
+        m_c_weight += dc > 0.0f ? (nb_conf[j] / m_n) * mc * tc_c / dc : 0.0f;
+        pdfsim_reservoir_combine(r, nr, ti_c, wi, nb_conf[j], pdfsim_rng_next(rng));
+    }
+    if (inv_m)
+    {
+        pdfsim_reservoir_combine(r, canonical, tc_c, mc, mc, pdfsim_rng_next(rng));
+        pdfsim_reservoir_finalize(r, r.M);
+    }
+    else
+    {
+        if (!(m_n > 0.0f)) m_c_weight = 1.0f;
+        pdfsim_reservoir_combine(r, canonical, tc_c, m_c_weight, mc, pdfsim_rng_next(rng));
+        pdfsim_reservoir_finalize(r, 1.0f);
+    }
+    res.reservoir = r;
+    return res;
+}
+
+#endif  // PDFSIM_SPATIAL_RESAMPLING_H

@@ -1,0 +1,218 @@
+// pdfsim/vmf.h - von Mises-Fisher lobes: fit, evaluation, product integral, similarity,
+// smoothing and sampling, in forms that stay finite in float32 for every sharpness.
+//
+// V(w; mu, k) = C(k) exp(k dot(mu, w)),  C(k) = k / (4 pi sinh k),  C(0) = 1 / (4 pi).
+// Every formula goes through A(k) = k / (1 - exp(-2k)) (A(0) = 1/2), so that
+// C(k) = A(k) exp(-k) / (2 pi) and no sinh or exp(+k) is ever formed: the naive form
+// overflows past k ~ 88 in float32. Derivations and sources: docs/math.md.
+#ifndef PDFSIM_VMF_H
+#define PDFSIM_VMF_H
+#include "math.h"
+
+// Sharpness range. Inputs above PDFSIM_VMF_MAX_SHARPNESS (and +Inf) are clamped to it; NaN
+// and negative values become 0 (uniform). 1e6 keeps every product below float32 overflow;
+// accuracy is specified (and tested) for 0..1e4.
+PDFSIM_CONST pdfsim_float PDFSIM_VMF_MAX_SHARPNESS = 1.0e6f;
+// Below this sharpness the lobe is treated with the series of A(k) (relative error < 1e-8).
+PDFSIM_CONST pdfsim_float PDFSIM_VMF_SMALL_SHARPNESS = 1.0e-4f;
+
+struct PdfsimVmf
+{
+    pdfsim_float3 axis;       // unit mean direction
+    pdfsim_float sharpness;   // k >= 0 (0 = uniform over the sphere), dimensionless
+};
+
+// Sharpness sanitized into [0, PDFSIM_VMF_MAX_SHARPNESS].
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_clamp_sharpness(pdfsim_float k)
+{
+    return pdfsim_clamp_finite(k, 0.0f, PDFSIM_VMF_MAX_SHARPNESS);
+}
+
+// A lobe from any axis and sharpness: the axis is normalized (zero or non-finite axis gives
+// +z with sharpness 0, i.e. the uniform lobe), the sharpness is clamped as above.
+PDFSIM_FUNC PdfsimVmf pdfsim_vmf_make(pdfsim_float3 axis, pdfsim_float sharpness)
+{
+    PdfsimVmf l;
+    pdfsim_float len = pdfsim_safe_length(axis);
+    l.axis = pdfsim_safe_normalize(axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    l.sharpness = len > 0.0f ? pdfsim_vmf_clamp_sharpness(sharpness) : 0.0f;
+    return l;
+}
+
+// The uniform lobe (density 1 / (4 pi) everywhere).
+PDFSIM_FUNC PdfsimVmf pdfsim_vmf_uniform()
+{
+    return pdfsim_vmf_make(pdfsim_float3(0.0f, 0.0f, 1.0f), 0.0f);
+}
+
+// A(k) = k / (1 - exp(-2k)) for k in [0, 4 PDFSIM_VMF_MAX_SHARPNESS] (the similarity needs
+// A(2k) and A(|k_a mu_a + k_b mu_b|)); outside that range k is clamped. A(0) = 1/2; A(k) ~ k.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_a(pdfsim_float k)
+{
+    k = pdfsim_clamp_finite(k, 0.0f, 4.0f * PDFSIM_VMF_MAX_SHARPNESS);
+    if (k < PDFSIM_VMF_SMALL_SHARPNESS) return 0.5f * (1.0f + k);  // series: 1/2 + k/2 + k^2/6
+    return k / (-pdfsim_expm1(-2.0f * k));
+}
+
+// log C(k) = log A(k) - k - log(2 pi): the log of the normalization, finite for every k.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_log_normalization(pdfsim_float k)
+{
+    k = pdfsim_vmf_clamp_sharpness(k);
+    return log(pdfsim_vmf_a(k)) - k - 1.83787706640935f;
+}
+
+// C(k) = k / (4 pi sinh k); underflows to 0 (correctly rounded towards it) past k ~ 100.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_normalization(pdfsim_float k)
+{
+    k = pdfsim_vmf_clamp_sharpness(k);
+    return pdfsim_vmf_a(k) * exp(-k) * PDFSIM_INV_TWO_PI;
+}
+
+// 1 - dot(a, b) for unit vectors, as |a - b|^2 / 2: exact near 0, where 1 - dot cancels.
+PDFSIM_FUNC pdfsim_float pdfsim_one_minus_cos(pdfsim_float3 a, pdfsim_float3 b)
+{
+    pdfsim_float3 d = a - b;
+    return 0.5f * dot(d, d);
+}
+
+// Density V(w) in 1/sr; w need not be unit (it is normalized; zero gives +z). Finite for
+// every input: A(k) / (2 pi) * exp(-k (1 - dot(mu, w))).
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_eval(PdfsimVmf lobe, pdfsim_float3 w)
+{
+    pdfsim_float k = pdfsim_vmf_clamp_sharpness(lobe.sharpness);
+    pdfsim_float3 mu = pdfsim_safe_normalize(lobe.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float3 d = pdfsim_safe_normalize(w, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    return pdfsim_vmf_a(k) * PDFSIM_INV_TWO_PI * exp(-k * pdfsim_one_minus_cos(mu, d));
+}
+
+// Banerjee et al. (2005) sharpness from the mean resultant length r = |E[w]|:
+// k = (3 r - r^3) / (1 - r^2) = r (3 - r^2) / ((1 - r) (1 + r)). r is clamped into [0, 1];
+// r -> 1 gives PDFSIM_VMF_MAX_SHARPNESS instead of a division by zero. Over-estimates the
+// maximum-likelihood k (coth k - 1/k = r) by at most about 4.3 % (near r = 0.7).
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_sharpness_from_mean_length(pdfsim_float r)
+{
+    r = pdfsim_clamp_finite(r, 0.0f, 1.0f);
+    pdfsim_float one_minus_r = 1.0f - r;
+    pdfsim_float num = r * (3.0f - r * r);
+    pdfsim_float den = one_minus_r * (1.0f + r);
+    if (!(den * PDFSIM_VMF_MAX_SHARPNESS > num)) return PDFSIM_VMF_MAX_SHARPNESS;
+    return num / den;
+}
+
+// The lobe fitted to a mean direction v = E[w] (|v| <= 1; larger lengths are clamped to 1).
+// v = 0 (or non-finite) gives the uniform lobe.
+PDFSIM_FUNC PdfsimVmf pdfsim_vmf_from_mean_direction(pdfsim_float3 v)
+{
+    pdfsim_float r = pdfsim_safe_length(v);
+    return pdfsim_vmf_make(v, pdfsim_vmf_sharpness_from_mean_length(r));
+}
+
+// Mean cosine of a lobe, E[dot(mu, w)] = coth k - 1/k (the exact ML relation's left side).
+// Series below k = 0.01; always in [0, 1).
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_mean_cosine(pdfsim_float k)
+{
+    k = pdfsim_vmf_clamp_sharpness(k);
+    if (k < 0.01f) return k * (1.0f / 3.0f - k * k * (1.0f / 45.0f));
+    pdfsim_float e = exp(-2.0f * k);
+    // coth k = (1 + e) / (1 - e); 1 - e via expm1 avoids cancellation at small k.
+    return (1.0f + e) / (-pdfsim_expm1(-2.0f * k)) - 1.0f / k;
+}
+
+// Product integral I = integral of V_a V_b over the sphere, in 1/sr:
+// I = A(ka) A(kb) / (2 pi A(kd)) * exp(kd - ka - kb), kd = |ka mu_a + kb mu_b|
+// [closed form: Tsai and Shih 2006]. The exponent is formed as
+// -2 ka kb (1 - cos) / (kd + ka + kb) <= 0, so it never overflows and is exact near identity.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_product_integral(PdfsimVmf a, PdfsimVmf b)
+{
+    pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
+    pdfsim_float kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
+    pdfsim_float3 ma = pdfsim_safe_normalize(a.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float3 mb = pdfsim_safe_normalize(b.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float kd = length(ma * ka + mb * kb);
+    pdfsim_float sum = kd + ka + kb;
+    pdfsim_float expo = sum > 0.0f ? -2.0f * ka * kb * pdfsim_one_minus_cos(ma, mb) / sum : 0.0f;
+    return pdfsim_vmf_a(ka) * pdfsim_vmf_a(kb) / (PDFSIM_TWO_PI * pdfsim_vmf_a(kd)) * exp(expo);
+}
+
+// Normalized similarity S = I_ab / sqrt(I_aa I_bb) = sqrt(A(2ka) A(2kb)) / A(kd) * exp(kd - ka - kb)
+// in [0, 1]; S = 1 only for identical lobes (and for any two uniform lobes). Exact form.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity(PdfsimVmf a, PdfsimVmf b)
+{
+    pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
+    pdfsim_float kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
+    pdfsim_float3 ma = pdfsim_safe_normalize(a.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float3 mb = pdfsim_safe_normalize(b.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float kd = length(ma * ka + mb * kb);
+    pdfsim_float sum = kd + ka + kb;
+    pdfsim_float expo = sum > 0.0f ? -2.0f * ka * kb * pdfsim_one_minus_cos(ma, mb) / sum : 0.0f;
+    pdfsim_float s = sqrt(pdfsim_vmf_a(2.0f * ka)) * sqrt(pdfsim_vmf_a(2.0f * kb)) / pdfsim_vmf_a(kd) * exp(expo);
+    return pdfsim_clamp_finite(s, 0.0f, 1.0f);
+}
+
+// Large-sharpness (spherical-Gaussian) approximation of S [Iwasaki et al. 2012]:
+// S ~ (2 sqrt(ka kb) / (ka + kb)) exp(ka kb / (ka + kb) (cos - 1)). Under 1 % error for
+// k >= 5, poor for broad lobes (ka = kb = 1 at 2 rad: 0.493 against 0.665). Two uniform
+// lobes give 1; a uniform lobe against a sharp one gives 0.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity_large_sharpness(PdfsimVmf a, PdfsimVmf b)
+{
+    pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
+    pdfsim_float kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
+    pdfsim_float sum = ka + kb;
+    if (!(sum > 0.0f)) return 1.0f;
+    pdfsim_float3 ma = pdfsim_safe_normalize(a.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float3 mb = pdfsim_safe_normalize(b.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float s = 2.0f * sqrt(ka) * sqrt(kb) / sum * exp(-(ka / sum) * kb * pdfsim_one_minus_cos(ma, mb));
+    return pdfsim_clamp_finite(s, 0.0f, 1.0f);
+}
+
+// Smoothing by convolution with a vMF of sharpness alpha: k' = alpha k / (alpha + k), the
+// large-k form of the exact convolution (which multiplies mean cosines). It widens every
+// lobe, so a light direction that shifts a little between pixels still matches [talk].
+// alpha <= 0, NaN or +Inf turn smoothing off (k' = k).
+PDFSIM_FUNC PdfsimVmf pdfsim_vmf_smooth(PdfsimVmf lobe, pdfsim_float alpha)
+{
+    PdfsimVmf l = pdfsim_vmf_make(lobe.axis, lobe.sharpness);
+    if (pdfsim_is_finite(alpha) && alpha > 0.0f)
+        l.sharpness = alpha * l.sharpness / (alpha + l.sharpness);
+    return l;
+}
+
+// Similarity to acceptance weight: S^beta (soft, hard_mode false) or 1/0 by
+// S^beta > threshold (hard). S is clamped to [0, 1]; beta <= 0 or NaN means no sharpening
+// (exponent 1). Result in [0, 1].
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_acceptance(pdfsim_float s, pdfsim_float beta, pdfsim_bool hard_mode, pdfsim_float threshold)
+{
+    s = pdfsim_clamp_finite(s, 0.0f, 1.0f);
+    pdfsim_float b = (pdfsim_is_finite(beta) && beta > 0.0f) ? beta : 1.0f;
+    pdfsim_float w = s > 0.0f ? exp(b * log(s)) : 0.0f;
+    w = pdfsim_clamp_finite(w, 0.0f, 1.0f);
+    if (hard_mode) return w > pdfsim_finite_or(threshold, 0.5f) ? 1.0f : 0.0f;
+    return w;
+}
+
+// Samples a direction from the lobe with two uniform numbers in [0, 1) (inversion of the
+// cosine CDF, stable form cos = 1 + log1p(-(1 - u) (1 - exp(-2k))) / k). The pdf is
+// pdfsim_vmf_eval(lobe, w).
+PDFSIM_FUNC pdfsim_float3 pdfsim_vmf_sample(PdfsimVmf lobe, pdfsim_float2 u)
+{
+    pdfsim_float k = pdfsim_vmf_clamp_sharpness(lobe.sharpness);
+    pdfsim_float3 mu = pdfsim_safe_normalize(lobe.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float u0 = pdfsim_clamp_finite(u.x, 0.0f, 1.0f);
+    pdfsim_float u1 = pdfsim_clamp_finite(u.y, 0.0f, 1.0f);
+    // t = 1 - cos(theta) in [0, 2], formed directly so sharp lobes keep their precision.
+    pdfsim_float t;
+    if (k < PDFSIM_VMF_SMALL_SHARPNESS)
+        t = 2.0f * (1.0f - u0);
+    else
+        t = -pdfsim_log1p(-(1.0f - u0) * (-pdfsim_expm1(-2.0f * k))) / k;
+    t = pdfsim_clamp_finite(t, 0.0f, 2.0f);
+    pdfsim_float sin_theta = pdfsim_safe_sqrt(t * (2.0f - t));
+    pdfsim_float phi = PDFSIM_TWO_PI * u1;
+    pdfsim_float3 tx;
+    pdfsim_float3 ty;
+    pdfsim_orthonormal_basis(mu, tx, ty);
+    pdfsim_float3 w = tx * (sin_theta * cos(phi)) + ty * (sin_theta * sin(phi)) + mu * (1.0f - t);
+    return pdfsim_safe_normalize(w, mu);
+}
+
+#endif  // PDFSIM_VMF_H
