@@ -70,6 +70,13 @@ PDFSIM_FUNC pdfsim_float pdfsim_unpack_unorm(pdfsim_uint q, pdfsim_uint bits)
     return pdfsim_float(q) / pdfsim_float((1u << bits) - 1u);
 }
 
+// |a - b|^2 for unit vectors (2 (1 - cos)): the ranking error of pdfsim_pack_oct.
+PDFSIM_FUNC pdfsim_float pdfsim_chord_squared(pdfsim_float3 a, pdfsim_float3 b)
+{
+    pdfsim_float3 d = a - b;
+    return dot(d, d);
+}
+
 // Octahedral map (Cigolle et al. 2014, "A Survey of Efficient Representations for Independent
 // Unit Vectors"): unit vector -> point in [-1, 1]^2. Non-unit or zero input is normalized
 // first (zero and non-finite give +z).
@@ -105,11 +112,32 @@ PDFSIM_FUNC pdfsim_float3 pdfsim_oct_decode(pdfsim_float2 e)
     return pdfsim_safe_normalize(pdfsim_float3(x, y, z), pdfsim_float3(0.0f, 0.0f, 1.0f));
 }
 
-// Unit vector -> 2 x `bits` bits (bits in 1..16): x in the low bits, y above it.
+// Unit vector -> 2 x `bits` bits (bits in 1..16): x in the low bits, y above it. Of the four
+// grid points around the exact octahedral coordinates, the one whose decoded direction is
+// closest to v is kept ("precise" octahedral encoding, Cigolle et al. 2014), which about halves
+// the worst angular error of plain rounding.
 PDFSIM_FUNC pdfsim_uint pdfsim_pack_oct(pdfsim_float3 v, pdfsim_uint bits)
 {
-    pdfsim_float2 e = pdfsim_oct_encode(v);
-    return pdfsim_pack_unorm(e.x * 0.5f + 0.5f, bits) | (pdfsim_pack_unorm(e.y * 0.5f + 0.5f, bits) << bits);
+    pdfsim_float3 n = pdfsim_safe_normalize(v, pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float2 e = pdfsim_oct_encode(n);
+    pdfsim_float scale = pdfsim_float((1u << bits) - 1u);
+    pdfsim_float fx = floor(pdfsim_clamp_finite(e.x * 0.5f + 0.5f, 0.0f, 1.0f) * scale);
+    pdfsim_float fy = floor(pdfsim_clamp_finite(e.y * 0.5f + 0.5f, 0.0f, 1.0f) * scale);
+    pdfsim_uint best = 0u;
+    pdfsim_float best_err = 4.0f;
+    for (pdfsim_uint i = 0u; i < 4u; ++i)
+    {
+        pdfsim_float qx = min(fx + pdfsim_float(i & 1u), scale);
+        pdfsim_float qy = min(fy + pdfsim_float(i >> 1u), scale);
+        pdfsim_float3 d = pdfsim_oct_decode(pdfsim_float2(qx / scale * 2.0f - 1.0f, qy / scale * 2.0f - 1.0f));
+        pdfsim_float err = pdfsim_chord_squared(d, n);
+        if (err < best_err)
+        {
+            best_err = err;
+            best = pdfsim_uint(qx) | (pdfsim_uint(qy) << bits);
+        }
+    }
+    return best;
 }
 PDFSIM_FUNC pdfsim_float3 pdfsim_unpack_oct(pdfsim_uint p, pdfsim_uint bits)
 {
