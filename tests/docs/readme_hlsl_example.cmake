@@ -1,0 +1,25 @@
+# Compiles the README's HLSL example (plus toy bridge bodies) with glslang and validates it.
+file(READ "${README}" text)
+string(FIND "${text}" "```hlsl\n" open)
+if(open LESS 0)
+    message(FATAL_ERROR "README.md has no hlsl block")
+endif()
+string(SUBSTRING "${text}" ${open} -1 text)
+string(LENGTH "```hlsl\n" skip)
+string(SUBSTRING "${text}" ${skip} -1 text)
+string(FIND "${text}" "\n```" close)
+string(SUBSTRING "${text}" 0 ${close} code)
+file(READ "${BODIES}" bodies)
+file(MAKE_DIRECTORY "${WORK}")
+file(WRITE "${WORK}/readme_example.hlsl" "${code}\n${bodies}")
+execute_process(COMMAND "${GLSLANG}" -D -V -S comp -e main --target-env vulkan1.1 "-I${SHADER_INCLUDE}"
+                        -o "${WORK}/readme_example.spv" "${WORK}/readme_example.hlsl"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "README HLSL example does not compile:\n${out}${err}")
+endif()
+execute_process(COMMAND "${SPIRV_VAL}" --target-env vulkan1.1 "${WORK}/readme_example.spv"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "README HLSL example fails spirv-val:\n${out}${err}")
+endif()
