@@ -23,15 +23,13 @@ set_tests_properties(docs.readme_cpp_example PROPERTIES LABELS cpu)
 # The README's HLSL example compiles (with toy bridge bodies appended) and validates.
 find_program(PDFSIM_GLSLANG_VALIDATOR NAMES glslangValidator glslang REQUIRED)
 find_program(PDFSIM_SPIRV_VAL spirv-val REQUIRED)
-if(TRUE)
-    add_test(NAME docs.readme_hlsl_example
-        COMMAND "${CMAKE_COMMAND}"
-            "-DREADME=${PROJECT_SOURCE_DIR}/README.md"
-            "-DBODIES=${CMAKE_CURRENT_SOURCE_DIR}/readme_bridge_bodies.hlsl"
-            "-DGLSLANG=${PDFSIM_GLSLANG_VALIDATOR}"
-            "-DSPIRV_VAL=${PDFSIM_SPIRV_VAL}"
-            "-DSHADER_INCLUDE=${PROJECT_SOURCE_DIR}/shaders_include"
-            "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme"
-            -P "${CMAKE_CURRENT_SOURCE_DIR}/readme_hlsl_example.cmake")
-    set_tests_properties(docs.readme_hlsl_example PROPERTIES LABELS cpu)
-endif()
+add_test(NAME docs.readme_hlsl_example
+    COMMAND "${CMAKE_COMMAND}"
+        "-DREADME=${PROJECT_SOURCE_DIR}/README.md"
+        "-DBODIES=${CMAKE_CURRENT_SOURCE_DIR}/readme_bridge_bodies.hlsl"
+        "-DGLSLANG=${PDFSIM_GLSLANG_VALIDATOR}"
+        "-DSPIRV_VAL=${PDFSIM_SPIRV_VAL}"
+        "-DSHADER_INCLUDE=${PROJECT_SOURCE_DIR}/shaders_include"
+        "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme"
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/readme_hlsl_example.cmake")
+set_tests_properties(docs.readme_hlsl_example PROPERTIES LABELS cpu)
