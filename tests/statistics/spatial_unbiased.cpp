@@ -1,0 +1,316 @@
+// Unbiasedness of pdfsim_spatial_resampling's pairwise MIS, and the bias of its 1/M mode, on a
+// 7 x 7 "image" of the 1D toy (tests/statistics/toy_model.hpp) run through the real stage with
+// a C++ bridge.
+//
+// Scene: every pixel q has its own target p^_q (linear on an interval; several neighbours are
+// zero where the centre's integrand is not), its own confidence M_q (RIS with M_q uniform
+// candidates, drawn afresh every trial by the bridge's pdfsim_bridge_load_reservoir, so the
+// reservoirs are independent across pixels and trials), and a fixed lobe state whose axis is
+// tilted by 0 .. 0.25 rad from the centre's, so PDFSIM_HEURISTIC_SIMILARITY gives acceptance
+// weights spread over (0, 1] that do not depend on the samples. A few pixels are sky.
+// The centre pixel's target is p^_c(x) = 1 + x on [0, 1] (or on [0.2, 0.9] in a third
+// configuration, so that neighbours also hold samples where p^_c = 0), its integrand
+// f_c = p^_c (1 + 2x^2), whose integral I (8/3 on [0, 1]) is closed form (toy::centre_integral).
+// Configurations: centre in the middle (every neighbour inside the viewport), centre on the
+// left edge (about half the neighbours fall outside and are skipped), and the narrow centre
+// support.
+//
+// Hypotheses, statistic and thresholds (N = kTrials independent trials, fixed seeds):
+//  - PAIRWISE and PAIRWISE_SOFT: H0 E[f_c(y) W] = I; |mean - I| <= 4 sigma, sigma = sqrt(s^2/N).
+//  - INV_M: its expectation given the visited neighbours is derived in closed form,
+//      mu = (M_c I + sum_q a_q M_q I_q) / (M_c + sum_q a_q M_q),
+//    I_q = integral of f_c over supp p^_q (intersected with supp p^_c)
+//    (a neighbour's sample is weighted by p^_c(y_q) W_q a_q M_q, and E[g(y_q) W_q] integrates g
+//    over supp p^_q only). The measured mean must match the trial-averaged mu within 4 sigma
+//    (sigma of f_c(y) W - mu), and the bias mu - I must be resolvable (> 4 sigma), which shows
+//    that the pairwise checks had the power to see a bias of that size. The bias is printed.
+#include <catch2/catch.hpp>
+
+#include <pdfsim/pdfsim.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "stats_util.hpp"
+#include "toy_model.hpp"
+
+namespace spatial_scene {
+using namespace pdfsim;
+struct PdfsimBridgeSurface
+{
+    int index;  // pixel index in the scene
+};
+#define PDFSIM_BRIDGE_SURFACE_DEFINED 1
+#include <pdfsim/stages.hpp>
+
+struct Pixel
+{
+    bool sky = false;
+    toy::LinearTarget target;
+    int m = 1;  // RIS candidates = the reservoir's confidence M
+    PdfsimLobeState lobe;
+};
+
+struct Scene
+{
+    int width = 7, height = 7;
+    std::vector<Pixel> pixels;
+    std::mt19937 rng{1u};
+    long long trial = -1;
+    std::vector<PdfsimReservoir> reservoirs;  // this trial's reservoir per pixel (lazily drawn)
+    std::vector<long long> drawn_in;          // trial in which reservoirs[i] was drawn
+    std::vector<int> visited;                 // pixels whose lobe state the stage loaded (pass 1)
+};
+Scene* g_scene = nullptr;
+
+int index_of(pdfsim_int2 q)
+{
+    if (q.x < 0 || q.y < 0 || q.x >= g_scene->width || q.y >= g_scene->height) return -1;
+    return q.y * g_scene->width + q.x;
+}
+
+const PdfsimReservoir& reservoir_of(int i)
+{
+    Scene& s = *g_scene;
+    if (s.drawn_in[static_cast<std::size_t>(i)] != s.trial)
+    {
+        const Pixel& px = s.pixels[static_cast<std::size_t>(i)];
+        s.reservoirs[static_cast<std::size_t>(i)] = toy::ris(px.target, px.m, toy::Source::uniform, s.rng);
+        s.drawn_in[static_cast<std::size_t>(i)] = s.trial;
+    }
+    return s.reservoirs[static_cast<std::size_t>(i)];
+}
+
+pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool, PdfsimBridgeSurface& surface)
+{
+    int i = index_of(pixel);
+    if (i < 0 || g_scene->pixels[static_cast<std::size_t>(i)].sky) return false;
+    surface.index = i;
+    return true;
+}
+
+PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface)
+{
+    PdfsimSurfaceInfo info;
+    info.normal = glm::vec3(0.0f, 0.0f, 1.0f);
+    info.linear_depth = 1.0f;
+    info.roughness = 0.5f;
+    info.albedo_luminance = 0.5f;
+    return info;
+}
+
+pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface, pdfsim_float3 u, pdfsim_uint& light_id,
+                                       pdfsim_float2& light_uv, pdfsim_float& source_pdf)
+{
+    light_id = 0u;
+    light_uv = glm::vec2(u.x, 0.0f);
+    source_pdf = 1.0f;
+    return true;
+}
+
+pdfsim_float pdfsim_bridge_target(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                  pdfsim_bool)
+{
+    if (light_id != 0u) return 0.0f;
+    return g_scene->pixels[static_cast<std::size_t>(surface.index)].target(light_uv.x);
+}
+
+pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2 light_uv, pdfsim_bool)
+{
+    return glm::vec3(light_uv.x - 0.5f, 0.0f, 1.0f);
+}
+
+pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2) { return true; }
+
+pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PdfsimReservoir& reservoir)
+{
+    int i = index_of(pixel);
+    if (i < 0 || g_scene->pixels[static_cast<std::size_t>(i)].sky) return false;
+    reservoir = reservoir_of(i);
+    return true;
+}
+
+pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PdfsimLobeState& lobe)
+{
+    int i = index_of(pixel);
+    if (i < 0) return false;
+    g_scene->visited.push_back(i);
+    lobe = g_scene->pixels[static_cast<std::size_t>(i)].lobe;
+    return true;
+}
+
+PdfsimLobeState tilted_lobe(float angle)
+{
+    PdfsimLobeState l;
+    l.mean = 0.8f * glm::vec3(std::sin(angle), 0.0f, std::cos(angle));
+    l.weight = 1.0f;
+    l.count = 10.0f;
+    return l;
+}
+
+// The 7 x 7 scene around `centre`; neighbours' properties follow fixed patterns of the index.
+Scene make_scene(glm::ivec2 centre, float centre_lo, float centre_hi)
+{
+    Scene s;
+    const int n = s.width * s.height;
+    s.pixels.resize(static_cast<std::size_t>(n));
+    const toy::LinearTarget supports[4] = {
+        {0.0f, 1.0f, 0.0f, 0.0f}, {0.5f, 1.0f, 0.0f, 0.0f}, {0.0f, 0.6f, 0.0f, 0.0f}, {0.25f, 0.75f, 0.0f, 0.0f}};
+    const float shape_a[3] = {1.0f, 0.5f, 2.0f};
+    const float shape_b[3] = {0.0f, 2.0f, -1.5f};
+    for (int q = 0; q < n; ++q)
+    {
+        Pixel& px = s.pixels[static_cast<std::size_t>(q)];
+        px.sky = q % 11 == 5;
+        px.target = supports[q % 4];
+        px.target.a = shape_a[q % 3];
+        px.target.b = shape_b[q % 3];
+        px.m = 1 + q % 5;
+        px.lobe = tilted_lobe(0.05f * static_cast<float>(q % 6));
+    }
+    Pixel& c = s.pixels[static_cast<std::size_t>(centre.y * s.width + centre.x)];
+    c.sky = false;
+    c.target = toy::centre_target(centre_lo, centre_hi);
+    c.m = 4;
+    c.lobe = tilted_lobe(0.0f);
+    s.reservoirs.resize(static_cast<std::size_t>(n));
+    s.drawn_in.assign(static_cast<std::size_t>(n), -1);
+    return s;
+}
+
+}  // namespace spatial_scene
+
+namespace {
+
+constexpr long long kTrials = 100000;
+
+const char* mode_name(std::uint32_t mode)
+{
+    return mode == pdfsim::PDFSIM_NORMALIZATION_INV_M      ? "INV_M        "
+           : mode == pdfsim::PDFSIM_NORMALIZATION_PAIRWISE ? "PAIRWISE     "
+                                                           : "PAIRWISE_SOFT";
+}
+
+}  // namespace
+
+TEST_CASE("statistics: pdfsim_spatial_resampling pairwise MIS is unbiased, 1/M is biased across supports",
+          "[statistics]")
+{
+    using namespace spatial_scene;
+    struct Config
+    {
+        glm::ivec2 centre;
+        float lo, hi;  // support of the centre's target
+    };
+    const Config configs[] = {
+        {glm::ivec2(3, 3), 0.0f, 1.0f},  // every neighbour inside the viewport
+        {glm::ivec2(0, 3), 0.0f, 1.0f},  // about half of them outside
+        {glm::ivec2(3, 3), 0.2f, 0.9f},  // neighbours also sample where p^_c = 0
+    };
+    const std::uint32_t modes[] = {pdfsim::PDFSIM_NORMALIZATION_PAIRWISE, pdfsim::PDFSIM_NORMALIZATION_PAIRWISE_SOFT,
+                                   pdfsim::PDFSIM_NORMALIZATION_INV_M};
+    std::uint32_t seed = 4000u;
+    for (const Config& cfg : configs)
+    {
+        const glm::ivec2 centre = cfg.centre;
+        const double kI = toy::centre_integral(cfg.lo, cfg.hi);
+        Scene scene = make_scene(centre, cfg.lo, cfg.hi);
+        g_scene = &scene;
+        const int ci = centre.y * scene.width + centre.x;
+        PdfsimBridgeSurface surf{ci};
+        const Pixel& cp = scene.pixels[static_cast<std::size_t>(ci)];
+
+        PdfsimParams p = pdfsim_params_default();
+        p.heuristic = PDFSIM_HEURISTIC_SIMILARITY;
+        p.acceptance = PDFSIM_ACCEPTANCE_SOFT;
+        p.spatial_samples = 8u;
+        p.spatial_radius = 3.0f;
+        p.viewport_width = static_cast<std::uint32_t>(scene.width);
+        p.viewport_height = static_cast<std::uint32_t>(scene.height);
+
+        // Each pixel's acceptance weight against the centre (fixed lobes: independent of samples)
+        // and the integral of f_c over its support.
+        std::vector<double> accept(scene.pixels.size(), 0.0), support_integral(scene.pixels.size(), 0.0);
+        PdfsimNeighborInfo self;
+        self.surface = pdfsim_bridge_surface_info(surf);
+        self.lobe = pdfsim_lobe_state_sanitize(cp.lobe);
+        self.reservoir_m = static_cast<float>(cp.m);
+        self.connection_length = 0.0f;
+        for (std::size_t q = 0; q < scene.pixels.size(); ++q)
+        {
+            PdfsimNeighborInfo other = self;
+            other.lobe = pdfsim_lobe_state_sanitize(scene.pixels[q].lobe);
+            other.reservoir_m = static_cast<float>(scene.pixels[q].m);
+            accept[q] = pdfsim_acceptance(self, other, p);
+            support_integral[q] = toy::centre_integral(std::max(scene.pixels[q].target.lo, cfg.lo),
+                                                       std::min(scene.pixels[q].target.hi, cfg.hi));
+        }
+
+        for (std::uint32_t mode : modes)
+        {
+            p.normalization = mode;
+            scene.rng.seed(seed++);
+            stats::Accumulator est, diff, predicted;
+            long long visited_total = 0, fractional = 0, used_total = 0, bad_used = 0, bad_acc_sum = 0;
+            for (long long t = 0; t < kTrials; ++t)
+            {
+                scene.trial = t;
+                scene.visited.clear();
+                p.frame_index = static_cast<std::uint32_t>(t);
+                PdfsimReservoir canonical = reservoir_of(ci);
+                PdfsimSpatialResult res =
+                    pdfsim_spatial_resampling(canonical, surf, cp.lobe, glm::uvec2(centre), p);
+                double e = toy::centre_estimate(res.reservoir);
+                est.add(e);
+
+                // The closed-form 1/M expectation for this trial's neighbour set.
+                double num = cp.m * kI, den = cp.m, acc_sum = 0.0;
+                long long used_expected = 0;
+                for (int q : scene.visited)
+                {
+                    double a = accept[static_cast<std::size_t>(q)];
+                    double m = scene.pixels[static_cast<std::size_t>(q)].m;
+                    double conf = mode == PDFSIM_NORMALIZATION_PAIRWISE ? (a >= 0.5 ? m : 0.0) : a * m;
+                    num += a * m * support_integral[static_cast<std::size_t>(q)];
+                    den += a * m;
+                    acc_sum += a;
+                    if (conf > 0.0) ++used_expected;
+                    if (a > 0.05 && a < 0.95) ++fractional;
+                }
+                double mu = num / den;
+                predicted.add(mu);
+                diff.add(e - mu);
+                visited_total += static_cast<long long>(scene.visited.size());
+                used_total += res.neighbors_used;
+                if (static_cast<long long>(res.neighbors_used) != used_expected) ++bad_used;
+                if (std::abs(acc_sum - res.acceptance_sum) > 1e-4 * (1.0 + acc_sum)) ++bad_acc_sum;
+            }
+            const double bias = est.mean - kI;
+            std::printf("[statistics] spatial centre (%d,%d) support [%.1f,%.1f] %s: mean %.5f, I %.5f, bias %+.5f +- %.5f (z %+.2f); "
+                        "1/M prediction %+.5f (z vs prediction %+.2f); neighbours visited %.2f, used %.2f\n",
+                        centre.x, centre.y, static_cast<double>(cfg.lo), static_cast<double>(cfg.hi),
+                        mode_name(mode), est.mean, kI, bias, est.sigma(), bias / est.sigma(),
+                        predicted.mean - kI, diff.mean / diff.sigma(),
+                        static_cast<double>(visited_total) / kTrials, static_cast<double>(used_total) / kTrials);
+            INFO("centre (" << centre.x << ", " << centre.y << "), support [" << cfg.lo << ", " << cfg.hi
+                            << "], mode " << mode_name(mode));
+            // The instrumentation saw what the stage used: same acceptance sum and neighbour count.
+            CHECK(bad_acc_sum == 0);
+            CHECK(bad_used == 0);
+            // The scene exercises fractional acceptance weights.
+            CHECK(fractional > kTrials);
+            if (mode == PDFSIM_NORMALIZATION_INV_M)
+            {
+                CHECK(std::abs(diff.mean / diff.sigma()) <= 4.0);
+                CHECK(std::abs(predicted.mean - kI) > 4.0 * est.sigma());
+            }
+            else
+            {
+                CHECK(std::abs(bias) <= 4.0 * est.sigma());
+            }
+        }
+        g_scene = nullptr;
+    }
+}
