@@ -39,6 +39,7 @@ function(_pdfsim_catch_discover_pre_test target)
         "    set(TEST_EXECUTOR [==[$<TARGET_PROPERTY:${target},CROSSCOMPILING_EMULATOR>]==])\n"
         "    set(TEST_WORKING_DIR [==[${CMAKE_CURRENT_BINARY_DIR}]==])\n"
         "    set(TEST_PROPERTIES [==[${arg_PROPERTIES}]==])\n"
+        "    set(TEST_EXTRA_ARGS -w NoTests)\n"
         "    set(TEST_LIST [==[${target}_TESTS]==])\n"
         "    set(CTEST_FILE \"\${_list}\")\n"
         "    include([==[${_CATCH_DISCOVER_TESTS_SCRIPT}]==])\n"

@@ -79,7 +79,7 @@ PDFSIM_FUNC pdfsim_float pdfsim_safe_sqrt(pdfsim_float x)
     return x > 0.0f ? sqrt(x) : 0.0f;
 }
 
-// exp(x) - 1 without cancellation near 0 (relative error about 1e-7 for every x >= -87).
+// exp(x) - 1 without cancellation near 0 (relative error below 1.3e-7 for every x >= -87, tests/vmf).
 // |x| < 0.5 uses the Taylor series to x^9 (truncation below 3e-10 relative); larger |x| uses
 // exp(x) - 1, which has no cancellation there. Works on CPU or GPU.
 PDFSIM_FUNC pdfsim_float pdfsim_expm1(pdfsim_float x)
@@ -103,7 +103,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_expm1(pdfsim_float x)
 
 // log(1 + x) without cancellation near 0, for x > -1 (x <= -1 gives -PDFSIM_FLT_MAX).
 // |x| < 0.5 uses log(1+x) = 2 atanh(z), z = x / (2 + x), |z| <= 1/3, series to z^15
-// (truncation below 1e-8 relative).
+// (truncation below 1e-8 relative; the rounding of z makes the total error up to about 4 ulp,
+// 2.3e-7 relative, tests/vmf).
 PDFSIM_FUNC pdfsim_float pdfsim_log1p(pdfsim_float x)
 {
     if (!(x > -1.0f)) return -PDFSIM_FLT_MAX;

@@ -88,7 +88,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_eval(PdfsimVmf lobe, pdfsim_float3 w)
 // Banerjee et al. (2005) sharpness from the mean resultant length r = |E[w]|:
 // k = (3 r - r^3) / (1 - r^2) = r (3 - r^2) / ((1 - r) (1 + r)). r is clamped into [0, 1];
 // r -> 1 gives PDFSIM_VMF_MAX_SHARPNESS instead of a division by zero. Over-estimates the
-// maximum-likelihood k (coth k - 1/k = r) by at most about 4.3 % (near r = 0.7).
+// maximum-likelihood k (coth k - 1/k = r) by at most 4.94 % (near r = 0.80; 4.3 % at r = 0.7,
+// the figure paper-notes quotes) and never under-estimates it (tests/vmf).
 PDFSIM_FUNC pdfsim_float pdfsim_vmf_sharpness_from_mean_length(pdfsim_float r)
 {
     r = pdfsim_clamp_finite(r, 0.0f, 1.0f);
@@ -107,14 +108,26 @@ PDFSIM_FUNC PdfsimVmf pdfsim_vmf_from_mean_direction(pdfsim_float3 v)
     return pdfsim_vmf_make(v, pdfsim_vmf_sharpness_from_mean_length(r));
 }
 
-// Mean cosine of a lobe, E[dot(mu, w)] = coth k - 1/k (the exact ML relation's left side).
-// Series below k = 0.01; always in [0, 1).
+// Mean cosine of a lobe, E[dot(mu, w)] = coth k - 1/k (the exact ML relation's left side), in
+// [0, 1). Below k = 1 the two terms cancel, so the Laurent series of coth is used there,
+// k/3 - k^3/45 + 2k^5/945 - k^7/4725 + 2k^9/93555 - 1382k^11/638512875 + 4k^13/18243225
+// (truncation < 6e-7 relative at k = 1); above, coth k = (1 + e^-2k) / (1 - e^-2k).
 PDFSIM_FUNC pdfsim_float pdfsim_vmf_mean_cosine(pdfsim_float k)
 {
     k = pdfsim_vmf_clamp_sharpness(k);
-    if (k < 0.01f) return k * (1.0f / 3.0f - k * k * (1.0f / 45.0f));
+    if (k < 1.0f)
+    {
+        pdfsim_float k2 = k * k;
+        pdfsim_float p = 4.0f / 18243225.0f;
+        p = p * k2 - 1382.0f / 638512875.0f;
+        p = p * k2 + 2.0f / 93555.0f;
+        p = p * k2 - 1.0f / 4725.0f;
+        p = p * k2 + 2.0f / 945.0f;
+        p = p * k2 - 1.0f / 45.0f;
+        p = p * k2 + 1.0f / 3.0f;
+        return k * p;
+    }
     pdfsim_float e = exp(-2.0f * k);
-    // coth k = (1 + e) / (1 - e); 1 - e via expm1 avoids cancellation at small k.
     return (1.0f + e) / (-pdfsim_expm1(-2.0f * k)) - 1.0f / k;
 }
 
@@ -150,9 +163,10 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity(PdfsimVmf a, PdfsimVmf b)
 }
 
 // Large-sharpness (spherical-Gaussian) approximation of S [Iwasaki et al. 2012]:
-// S ~ (2 sqrt(ka kb) / (ka + kb)) exp(ka kb / (ka + kb) (cos - 1)). Under 1 % error for
-// k >= 5, poor for broad lobes (ka = kb = 1 at 2 rad: 0.493 against 0.665). Two uniform
-// lobes give 1; a uniform lobe against a sharp one gives 0.
+// S ~ (2 sqrt(ka kb) / (ka + kb)) exp(ka kb / (ka + kb) (cos - 1)). Its relative error falls
+// as about 1 / (4 min(ka, kb)) where the lobes overlap (S >= 1/e): 5.5 % at ka = kb = 5 and
+// 0.95 rad, under 1 % everywhere only from k ~ 27 (tests/vmf); poor for broad lobes (ka = kb = 1
+// at 2 rad: 0.493 against 0.665). Two uniform lobes give 1; uniform against sharp gives 0.
 PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity_large_sharpness(PdfsimVmf a, PdfsimVmf b)
 {
     pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
