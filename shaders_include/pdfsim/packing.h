@@ -8,7 +8,8 @@
 #include "math.h"
 
 // float32 -> IEEE 754 binary16 bits (low 16 bits of the result), round to nearest even.
-// Overflow gives +-Inf (0x7c00), NaN gives 0x7e00, tiny values become half denormals or 0.
+// Overflow gives +-Inf (0x7c00 with the sign), NaN gives the quiet NaN 0x7e00 with its sign,
+// tiny values become half denormals or +-0.
 PDFSIM_FUNC pdfsim_uint pdfsim_f32_to_f16(pdfsim_float f)
 {
     pdfsim_uint x = pdfsim_asuint(f);
@@ -59,22 +60,17 @@ PDFSIM_FUNC pdfsim_float2 pdfsim_unpack_half2(pdfsim_uint p)
     return pdfsim_float2(pdfsim_f16_to_f32(p & 0xffffu), pdfsim_f16_to_f32(p >> 16));
 }
 
-// x in [0, 1] -> round(x * (2^bits - 1)), bits in 1..24; NaN gives 0.
+// x in [0, 1] -> round(x * (2^bits - 1)), bits in 1..24; NaN gives 0. The result is clamped,
+// because x * (2^24 - 1) + 0.5 rounds up to 2^24 in float32.
 PDFSIM_FUNC pdfsim_uint pdfsim_pack_unorm(pdfsim_float x, pdfsim_uint bits)
 {
-    pdfsim_float scale = pdfsim_float((1u << bits) - 1u);
-    return pdfsim_uint(floor(pdfsim_clamp_finite(x, 0.0f, 1.0f) * scale + 0.5f));
+    pdfsim_uint qmax = (1u << bits) - 1u;
+    pdfsim_float scale = pdfsim_float(qmax);
+    return min(pdfsim_uint(floor(pdfsim_clamp_finite(x, 0.0f, 1.0f) * scale + 0.5f)), qmax);
 }
 PDFSIM_FUNC pdfsim_float pdfsim_unpack_unorm(pdfsim_uint q, pdfsim_uint bits)
 {
     return pdfsim_float(q) / pdfsim_float((1u << bits) - 1u);
-}
-
-// |a - b|^2 for unit vectors (2 (1 - cos)): the ranking error of pdfsim_pack_oct.
-PDFSIM_FUNC pdfsim_float pdfsim_chord_squared(pdfsim_float3 a, pdfsim_float3 b)
-{
-    pdfsim_float3 d = a - b;
-    return dot(d, d);
 }
 
 // Octahedral map (Cigolle et al. 2014, "A Survey of Efficient Representations for Independent
@@ -112,25 +108,28 @@ PDFSIM_FUNC pdfsim_float3 pdfsim_oct_decode(pdfsim_float2 e)
     return pdfsim_safe_normalize(pdfsim_float3(x, y, z), pdfsim_float3(0.0f, 0.0f, 1.0f));
 }
 
-// Unit vector -> 2 x `bits` bits (bits in 1..16): x in the low bits, y above it. Of the four
-// grid points around the exact octahedral coordinates, the one whose decoded direction is
-// closest to v is kept ("precise" octahedral encoding, Cigolle et al. 2014), which about halves
-// the worst angular error of plain rounding.
+// Unit vector -> 2 x `bits` bits (bits in 2..16): x in the low bits, y above it. Each
+// coordinate e in [-1, 1] maps to q = (e + 1) h with h = 2^(bits-1) - 1, so q = h is exactly 0
+// and the coordinate axes survive the round trip exactly (the top code 2^bits - 1 is unused).
+// Of the four grid points around the exact coordinates, the one whose decoded direction is
+// closest to v is kept ("precise" octahedral encoding, Cigolle et al. 2014), which cuts the
+// worst angular error by about a third against plain rounding (tests/core).
 PDFSIM_FUNC pdfsim_uint pdfsim_pack_oct(pdfsim_float3 v, pdfsim_uint bits)
 {
     pdfsim_float3 n = pdfsim_safe_normalize(v, pdfsim_float3(0.0f, 0.0f, 1.0f));
     pdfsim_float2 e = pdfsim_oct_encode(n);
-    pdfsim_float scale = pdfsim_float((1u << bits) - 1u);
-    pdfsim_float fx = floor(pdfsim_clamp_finite(e.x * 0.5f + 0.5f, 0.0f, 1.0f) * scale);
-    pdfsim_float fy = floor(pdfsim_clamp_finite(e.y * 0.5f + 0.5f, 0.0f, 1.0f) * scale);
+    pdfsim_float h = pdfsim_float((1u << (bits - 1u)) - 1u);
+    pdfsim_float fx = floor(pdfsim_clamp_finite(e.x + 1.0f, 0.0f, 2.0f) * h);
+    pdfsim_float fy = floor(pdfsim_clamp_finite(e.y + 1.0f, 0.0f, 2.0f) * h);
     pdfsim_uint best = 0u;
-    pdfsim_float best_err = 4.0f;
+    pdfsim_float best_err = 8.0f;
     for (pdfsim_uint i = 0u; i < 4u; ++i)
     {
-        pdfsim_float qx = min(fx + pdfsim_float(i & 1u), scale);
-        pdfsim_float qy = min(fy + pdfsim_float(i >> 1u), scale);
-        pdfsim_float3 d = pdfsim_oct_decode(pdfsim_float2(qx / scale * 2.0f - 1.0f, qy / scale * 2.0f - 1.0f));
-        pdfsim_float err = pdfsim_chord_squared(d, n);
+        pdfsim_float qx = min(fx + pdfsim_float(i & 1u), 2.0f * h);
+        pdfsim_float qy = min(fy + pdfsim_float(i >> 1u), 2.0f * h);
+        pdfsim_float3 d = pdfsim_oct_decode(pdfsim_float2(qx / h - 1.0f, qy / h - 1.0f));
+        pdfsim_float3 diff = d - n;
+        pdfsim_float err = dot(diff, diff);
         if (err < best_err)
         {
             best_err = err;
@@ -139,11 +138,14 @@ PDFSIM_FUNC pdfsim_uint pdfsim_pack_oct(pdfsim_float3 v, pdfsim_uint bits)
     }
     return best;
 }
+
+// Inverse of pdfsim_pack_oct; every bit pattern decodes to a unit vector.
 PDFSIM_FUNC pdfsim_float3 pdfsim_unpack_oct(pdfsim_uint p, pdfsim_uint bits)
 {
     pdfsim_uint mask = (1u << bits) - 1u;
-    pdfsim_float ex = pdfsim_unpack_unorm(p & mask, bits) * 2.0f - 1.0f;
-    pdfsim_float ey = pdfsim_unpack_unorm((p >> bits) & mask, bits) * 2.0f - 1.0f;
+    pdfsim_float h = pdfsim_float((1u << (bits - 1u)) - 1u);
+    pdfsim_float ex = pdfsim_float(p & mask) / h - 1.0f;
+    pdfsim_float ey = pdfsim_float((p >> bits) & mask) / h - 1.0f;
     return pdfsim_oct_decode(pdfsim_float2(ex, ey));
 }
 

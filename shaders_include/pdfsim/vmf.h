@@ -158,7 +158,11 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity(PdfsimVmf a, PdfsimVmf b)
     pdfsim_float kd = length(ma * ka + mb * kb);
     pdfsim_float sum = kd + ka + kb;
     pdfsim_float expo = sum > 0.0f ? -2.0f * ka * kb * pdfsim_one_minus_cos(ma, mb) / sum : 0.0f;
-    pdfsim_float s = sqrt(pdfsim_vmf_a(2.0f * ka)) * sqrt(pdfsim_vmf_a(2.0f * kb)) / pdfsim_vmf_a(kd) * exp(expo);
+    // Identical lobes (and any two uniform ones) give exactly 1: the rounding of kd and of the
+    // square roots would otherwise leave 1 - 6e-8, which S^beta turns into 1 - 2e-6.
+    if (expo == 0.0f && ka == kb) return 1.0f;
+    pdfsim_float akd = pdfsim_vmf_a(kd);
+    pdfsim_float s = sqrt((pdfsim_vmf_a(2.0f * ka) / akd) * (pdfsim_vmf_a(2.0f * kb) / akd)) * exp(expo);
     return pdfsim_clamp_finite(s, 0.0f, 1.0f);
 }
 
@@ -175,7 +179,9 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity_large_sharpness(PdfsimVmf a, Pdfs
     if (!(sum > 0.0f)) return 1.0f;
     pdfsim_float3 ma = pdfsim_safe_normalize(a.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
     pdfsim_float3 mb = pdfsim_safe_normalize(b.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
-    pdfsim_float s = 2.0f * sqrt(ka) * sqrt(kb) / sum * exp(-(ka / sum) * kb * pdfsim_one_minus_cos(ma, mb));
+    pdfsim_float omc = pdfsim_one_minus_cos(ma, mb);
+    if (omc == 0.0f && ka == kb) return 1.0f;  // identical lobes: exactly 1 (see pdfsim_vmf_similarity)
+    pdfsim_float s = 2.0f * sqrt(ka) * sqrt(kb) / sum * exp(-(ka / sum) * kb * omc);
     return pdfsim_clamp_finite(s, 0.0f, 1.0f);
 }
 
