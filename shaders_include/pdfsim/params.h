@@ -20,7 +20,8 @@ PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_HYBRID = 5u;      // similarity blende
 // PdfsimParams.normalization: how the spatial and temporal merges weight their inputs.
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_INV_M = 0u;          // 1/M, biased (the talk's setting)
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE = 1u;       // pairwise MIS, neighbour kept iff acceptance >= 0.5
-PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE_SOFT = 2u;  // pairwise MIS, acceptance scales confidence (unbiased)
+PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE_SOFT = 2u;  // pairwise MIS, acceptance scales confidence (unbiased for
+                                                                   // acceptance independent of the merged samples, docs/math.md s.9)
 
 // PdfsimParams.acceptance: how a similarity S becomes an acceptance weight.
 PDFSIM_CONST pdfsim_uint PDFSIM_ACCEPTANCE_SOFT = 0u;  // weight S^beta
@@ -70,7 +71,7 @@ struct PdfsimParams
 
     pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30]
     pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020]
-    pdfsim_uint estimator_sample;   // PDFSIM_ESTIMATOR_SAMPLE_*; default INDEPENDENT [talk]
+    pdfsim_uint estimator_sample;   // PDFSIM_ESTIMATOR_SAMPLE_*; default SHARED (no extra ray [talk]; measured in docs/math.md s.7)
     pdfsim_uint frame_index;        // increments every frame; seeds the random streams
 
     pdfsim_uint viewport_width;     // pixels; neighbours outside the viewport are skipped
@@ -118,7 +119,7 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.spatial_samples = 4u;
     p.spatial_radius = 30.0f;
     p.visibility_reuse = 1u;
-    p.estimator_sample = PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
+    p.estimator_sample = PDFSIM_ESTIMATOR_SAMPLE_SHARED;
     p.frame_index = 0u;
     p.viewport_width = 0u;
     p.viewport_height = 0u;
