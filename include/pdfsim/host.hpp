@@ -30,7 +30,17 @@ inline std::string validate_params(const PdfsimParams& p)
     if (p.hybrid_count > PDFSIM_HYBRID_COUNT_RESERVOIR) return "hybrid_count must be PDFSIM_HYBRID_COUNT_LOBE or _RESERVOIR";
     if (!finite(p.normal_threshold) || p.normal_threshold < -1.0f || p.normal_threshold > 1.0f) return "normal_threshold must be a cosine in [-1, 1]";
     if (!finite(p.depth_threshold) || p.depth_threshold < 0.0f) return "depth_threshold must be finite and >= 0";
+    if (!finite(p.roughness_threshold) || p.roughness_threshold < 0.0f) return "roughness_threshold must be finite and >= 0";
+    if (!finite(p.albedo_threshold) || p.albedo_threshold < 0.0f) return "albedo_threshold must be finite and >= 0";
+    if (!finite(p.lin_min_roughness) || p.lin_min_roughness < 0.0f || p.lin_min_roughness > 1.0f) return "lin_min_roughness must be in [0, 1]";
+    if (!finite(p.lin_min_distance) || p.lin_min_distance < 0.0f) return "lin_min_distance must be finite and >= 0 (scene units)";
     if (!finite(p.vmf_beta) || p.vmf_beta < 0.0f) return "vmf_beta must be finite and >= 0";
+    if (!finite(p.hard_threshold) || p.hard_threshold < 0.0f || p.hard_threshold > 1.0f) return "hard_threshold must be in [0, 1]";
+    if (p.large_sharpness_approx > 1u) return "large_sharpness_approx must be 0 or 1";
+    if (!finite(p.hybrid_count_scale) || p.hybrid_count_scale < 0.0f) return "hybrid_count_scale must be finite and >= 0 (frames)";
+    if (!finite(p.moving_light_lambda) || p.moving_light_lambda < 0.0f) return "moving_light_lambda must be finite and >= 0 (0 turns it off)";
+    if (p.visibility_reuse > 1u) return "visibility_reuse must be 0 or 1";
+    if (p.reserved0 != 0u || p.reserved1 != 0u) return "reserved0 and reserved1 must be 0";
     if (!finite(p.vmf_alpha)) return "vmf_alpha must be finite (<= 0 turns smoothing off)";
     if (!finite(p.estimator_cap) || p.estimator_cap < 1.0f || p.estimator_cap > PDFSIM_LOBE_MAX_COUNT - 1.0f)
         return "estimator_cap must be in [1, 30.75] frames (the packed lobe state holds counts up to 31.75)";

@@ -46,7 +46,8 @@ PDFSIM_FUNC PdfsimLobeState pdfsim_lobe_state_sanitize(PdfsimLobeState s)
 {
     PdfsimLobeState o;
     pdfsim_float len = pdfsim_safe_length(s.mean);
-    o.mean = len > 1.0f ? s.mean * (1.0f / len) : (len > 0.0f ? s.mean : pdfsim_float3(0.0f, 0.0f, 0.0f));
+    o.mean = len > 1.0f ? pdfsim_safe_normalize(s.mean, pdfsim_float3(0.0f, 0.0f, 0.0f))
+                        : (len > 0.0f ? s.mean : pdfsim_float3(0.0f, 0.0f, 0.0f));
     o.weight = min(pdfsim_sanitize_weight(s.weight), PDFSIM_LOBE_MAX_WEIGHT);
     o.count = min(pdfsim_sanitize_weight(s.count), PDFSIM_LOBE_MAX_COUNT);
     if (!(o.weight > 0.0f)) o.mean = pdfsim_float3(0.0f, 0.0f, 0.0f);

@@ -51,26 +51,50 @@ PDFSIM_FUNC pdfsim_float pdfsim_sanitize_weight(pdfsim_float w)
     return w > 0.0f ? w : 0.0f;
 }
 
-// Unit vector along v, or `fallback` (assumed unit) when v is zero, denormal-tiny or not
-// finite. The input is pre-scaled by its largest component so huge finite vectors (1e30)
-// do not overflow in dot(v, v).
+// v scaled by a power of two so that its largest component lies in about [2^-60, 2^64]:
+// denormal and tiny vectors are scaled up by 2^64 (exact), so 1 / max component never
+// overflows. `scale` receives the factor that undoes it (1 or 2^-64). Internal helper of the two
+// functions below.
+PDFSIM_FUNC pdfsim_float3 pdfsim_prescale(pdfsim_float3 v, PDFSIM_OUT(pdfsim_float) scale)
+{
+    pdfsim_float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    scale = 1.0f;
+    if (m < 8.6736174e-19f)  // 2^-60
+    {
+        scale = 5.4210109e-20f;        // 2^-64
+        return v * 1.8446744e19f;      // 2^64
+    }
+    return v;
+}
+
+// Unit vector along v, or `fallback` (assumed unit) when v is zero or not finite. Tiny and
+// denormal vectors are scaled by a power of two first, and the vector is divided by its largest
+// component before dot(v, v), so nothing under- or overflows (1e-40 and 1e38 work alike). GPUs
+// that flush denormals to zero treat a denormal vector as zero (the fallback).
 PDFSIM_FUNC pdfsim_float3 pdfsim_safe_normalize(pdfsim_float3 v, pdfsim_float3 fallback)
 {
     if (!pdfsim_is_finite3(v)) return fallback;
-    pdfsim_float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
-    if (!(m > 1e-30f)) return fallback;
-    pdfsim_float3 s = v * (1.0f / m);
+    pdfsim_float unused;
+    pdfsim_float3 u = pdfsim_prescale(v, unused);
+    pdfsim_float m = max(max(abs(u.x), abs(u.y)), abs(u.z));
+    if (!(m > 0.0f)) return fallback;
+    pdfsim_float3 s = u * (1.0f / m);
     return s * pdfsim_rsqrt(dot(s, s));
 }
 
-// Length of v without overflow for finite v; 0 for non-finite input.
+// Length of v: finite for every input (non-finite v gives 0; a length beyond FLT_MAX, possible
+// for components near FLT_MAX, gives PDFSIM_FLT_MAX); denormal vectors keep their length.
 PDFSIM_FUNC pdfsim_float pdfsim_safe_length(pdfsim_float3 v)
 {
     if (!pdfsim_is_finite3(v)) return 0.0f;
-    pdfsim_float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    pdfsim_float scale;
+    pdfsim_float3 u = pdfsim_prescale(v, scale);
+    pdfsim_float m = max(max(abs(u.x), abs(u.y)), abs(u.z));
     if (!(m > 0.0f)) return 0.0f;
-    pdfsim_float3 s = v * (1.0f / m);
-    return m * sqrt(dot(s, s));
+    pdfsim_float3 s = u * (1.0f / m);
+    pdfsim_float len = m * sqrt(dot(s, s));  // may round past FLT_MAX: Inf, clamped below
+    if (!pdfsim_is_finite(len)) return PDFSIM_FLT_MAX;
+    return len * scale;
 }
 
 // sqrt(max(x, 0)); NaN gives 0.

@@ -62,7 +62,7 @@ struct PdfsimParams
     pdfsim_float hard_threshold;    // S^beta threshold in HARD mode; 0.5 [notes s.8]
     pdfsim_uint large_sharpness_approx;  // 1: spherical-Gaussian form of S [Iwasaki 2012]; default 0 (exact)
     pdfsim_float hybrid_count_scale;  // N0 in c = clamp((min(n_a, n_b) - 1) / N0, 0, 1); 20 [talk, 2nd-hand]
-    pdfsim_float estimator_cap;     // history count cap of the estimator, frames; 20 [2nd-hand]; 1..60
+    pdfsim_float estimator_cap;     // history count cap of the estimator, frames; 20 [2nd-hand]; 1..30.75 (packed count <= 31.75)
 
     pdfsim_float moving_light_lambda;  // lambda in exp(lambda (dot - 1)); 1000 [2nd-hand]; 0 turns it off
     pdfsim_float history_cap;       // temporal M cap, in units of the current M; 20 [RTXDI]

@@ -48,12 +48,13 @@ PDFSIM_FUNC pdfsim_bool pdfsim_reservoir_has_sample(PdfsimReservoir r)
 // Streams one candidate into the reservoir (weighted reservoir sampling, Chao 1982): adds
 // `weight` to the running sum and selects the candidate with probability weight / weight_sum,
 // using one uniform number u in [0, 1). `confidence` is added to M. Bad weights (NaN,
-// negative, zero) are never selected and add nothing. Returns true when selected.
+// negative, zero) and the id PDFSIM_INVALID_LIGHT are never selected and add no weight.
+// Returns true when selected.
 PDFSIM_FUNC pdfsim_bool pdfsim_reservoir_stream(PDFSIM_INOUT(PdfsimReservoir) r, pdfsim_uint light_id,
                                                pdfsim_float2 light_uv, pdfsim_float target,
                                                pdfsim_float weight, pdfsim_float confidence, pdfsim_float u)
 {
-    pdfsim_float w = pdfsim_sanitize_weight(weight);
+    pdfsim_float w = light_id != PDFSIM_INVALID_LIGHT ? pdfsim_sanitize_weight(weight) : 0.0f;
     r.M = min(r.M + pdfsim_sanitize_weight(confidence), PDFSIM_RESERVOIR_MAX_M);
     r.weight_sum = min(r.weight_sum + w, PDFSIM_FLT_MAX);
     pdfsim_bool take = w > 0.0f && pdfsim_clamp_finite(u, 0.0f, 1.0f) * r.weight_sum < w;
@@ -64,6 +65,22 @@ PDFSIM_FUNC pdfsim_bool pdfsim_reservoir_stream(PDFSIM_INOUT(PdfsimReservoir) r,
         r.target = pdfsim_sanitize_weight(target);
     }
     return take;
+}
+
+// The reservoir with every field forced into its documented range: W, M, target and
+// weight_sum finite and >= 0 (M <= PDFSIM_RESERVOIR_MAX_M), light_uv in [0, 1]^2, and W = 0 when
+// there is no sample. Stages apply it to every reservoir they receive.
+PDFSIM_FUNC PdfsimReservoir pdfsim_reservoir_sanitize(PdfsimReservoir r)
+{
+    PdfsimReservoir o;
+    o.light_id = r.light_id;
+    o.light_uv = pdfsim_float2(pdfsim_clamp_finite(r.light_uv.x, 0.0f, 1.0f), pdfsim_clamp_finite(r.light_uv.y, 0.0f, 1.0f));
+    o.target = pdfsim_sanitize_weight(r.target);
+    o.weight_sum = pdfsim_sanitize_weight(r.weight_sum);
+    o.W = r.light_id != PDFSIM_INVALID_LIGHT ? pdfsim_sanitize_weight(r.W) : 0.0f;
+    if (o.W >= PDFSIM_FLT_MAX) o.W = 0.0f;
+    o.M = min(pdfsim_sanitize_weight(r.M), PDFSIM_RESERVOIR_MAX_M);
+    return o;
 }
 
 // Merges another reservoir `src` into `r` (the combine step of ReSTIR): src's sample enters

@@ -57,7 +57,13 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
                                                          PdfsimLobeState lobe, pdfsim_uint2 pixel, PdfsimParams p)
 {
     PdfsimRng rng = pdfsim_rng_init(pixel, p.frame_index, PDFSIM_RNG_STREAM_SPATIAL);
+    canonical = pdfsim_reservoir_sanitize(canonical);
     pdfsim_uint k = min(p.spatial_samples, PDFSIM_MAX_SPATIAL_SAMPLES);
+    // Coordinates are kept below 2^30 so pixel + offset never overflows a signed int.
+    pdfsim_int px = pdfsim_int(min(pixel.x, 0x3fffffffu));
+    pdfsim_int py = pdfsim_int(min(pixel.y, 0x3fffffffu));
+    pdfsim_int vw = pdfsim_int(min(p.viewport_width, 0x3fffffffu));
+    pdfsim_int vh = pdfsim_int(min(p.viewport_height, 0x3fffffffu));
     pdfsim_float rotation = pdfsim_rng_next(rng);
 
     PdfsimNeighborInfo self_info;
@@ -79,14 +85,15 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         nb_conf[j] = 0.0f;
         if (j >= k) continue;
         pdfsim_int2 off = pdfsim_spatial_offset(j, k, p.spatial_radius, rotation);
-        pdfsim_int2 q = pdfsim_int2(pdfsim_int(pixel.x) + off.x, pdfsim_int(pixel.y) + off.y);
+        pdfsim_int2 q = pdfsim_int2(px + off.x, py + off.y);
         nb_pixel[j] = q;
-        if (q.x < 0 || q.y < 0 || q.x >= pdfsim_int(p.viewport_width) || q.y >= pdfsim_int(p.viewport_height)) continue;
+        if (q.x < 0 || q.y < 0 || q.x >= vw || q.y >= vh) continue;
         PdfsimBridgeSurface ns;
         PdfsimReservoir nr;
         PdfsimLobeState nl;
         if (!pdfsim_bridge_load_surface(q, false, ns)) continue;
         if (!pdfsim_bridge_load_reservoir(q, nr)) continue;
+        nr = pdfsim_reservoir_sanitize(nr);
         if (!pdfsim_bridge_load_lobe_state(q, nl)) nl = pdfsim_lobe_state_reset();
         PdfsimNeighborInfo other;
         other.surface = pdfsim_bridge_surface_info(ns);
@@ -117,6 +124,7 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         PdfsimReservoir nr;
         if (!pdfsim_bridge_load_surface(nb_pixel[j], false, ns)) continue;
         if (!pdfsim_bridge_load_reservoir(nb_pixel[j], nr)) continue;
+        nr = pdfsim_reservoir_sanitize(nr);
         pdfsim_bool n_has = nr.light_id != PDFSIM_INVALID_LIGHT;
         pdfsim_float ti_c = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, nr.light_id, nr.light_uv, false)) : 0.0f;
         if (inv_m)

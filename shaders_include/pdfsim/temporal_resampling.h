@@ -42,6 +42,7 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_resampling(PdfsimReservoir curr
 {
     PdfsimRng rng = pdfsim_rng_init(pixel, p.frame_index, PDFSIM_RNG_STREAM_TEMPORAL);
     PdfsimTemporalResult res;
+    current = pdfsim_reservoir_sanitize(current);
     res.reservoir = current;
     res.lobe = pdfsim_lobe_state_sanitize(history_input.history_lobe);
     res.disoccluded = !history_input.history_valid;
@@ -58,7 +59,7 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_resampling(PdfsimReservoir curr
         return res;
     }
 
-    PdfsimReservoir h = history_input.history;
+    PdfsimReservoir h = pdfsim_reservoir_sanitize(history_input.history);
     pdfsim_reservoir_cap_m(h, pdfsim_sanitize_weight(p.history_cap) * max(current.M, 1.0f));
     pdfsim_bool h_has = h.light_id != PDFSIM_INVALID_LIGHT;
     if (h_has)

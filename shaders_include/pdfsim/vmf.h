@@ -193,7 +193,7 @@ PDFSIM_FUNC PdfsimVmf pdfsim_vmf_smooth(PdfsimVmf lobe, pdfsim_float alpha)
 {
     PdfsimVmf l = pdfsim_vmf_make(lobe.axis, lobe.sharpness);
     if (pdfsim_is_finite(alpha) && alpha > 0.0f)
-        l.sharpness = alpha * l.sharpness / (alpha + l.sharpness);
+        l.sharpness = l.sharpness / (1.0f + l.sharpness / alpha);  // = alpha k / (alpha + k), no overflow
     return l;
 }
 
