@@ -95,7 +95,7 @@ PDFSIM_FUNC pdfsim_float pdfsim_moving_light_factor(pdfsim_float3 dir_before, pd
     if (!(pdfsim_is_finite(lambda) && lambda > 0.0f)) return 1.0f;
     pdfsim_float3 a = pdfsim_safe_normalize(dir_before, pdfsim_float3(0.0f, 0.0f, 1.0f));
     pdfsim_float3 b = pdfsim_safe_normalize(dir_now, pdfsim_float3(0.0f, 0.0f, 1.0f));
-    return pdfsim_saturate(exp(-lambda * pdfsim_one_minus_cos(a, b)));
+    return pdfsim_saturate(exp(-min(lambda, 1.0e30f) * pdfsim_one_minus_cos(a, b)));
 }
 
 // Shortens the history by `factor` in [0, 1] (count and weight sum alike), e.g. by

@@ -34,7 +34,10 @@ PDFSIM_FUNC PdfsimInitialResult pdfsim_initial_sampling(PdfsimBridgeSurface surf
     for (pdfsim_uint i = 0u; i < PDFSIM_MAX_INITIAL_CANDIDATES; ++i)
     {
         if (i >= n) break;
-        pdfsim_float3 u = pdfsim_float3(pdfsim_rng_next(rng), pdfsim_rng_next(rng), pdfsim_rng_next(rng));
+        pdfsim_float u0 = pdfsim_rng_next(rng);
+        pdfsim_float u1 = pdfsim_rng_next(rng);
+        pdfsim_float u2 = pdfsim_rng_next(rng);
+        pdfsim_float3 u = pdfsim_float3(u0, u1, u2);
         pdfsim_uint id = PDFSIM_INVALID_LIGHT;
         pdfsim_float2 uv = pdfsim_float2(0.0f, 0.0f);
         pdfsim_float pdf = 0.0f;

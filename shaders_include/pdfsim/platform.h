@@ -46,7 +46,7 @@
 #define PDFSIM_INOUT(T) inout T
 #define PDFSIM_FUNC
 #define PDFSIM_CONST const
-#define pdfsim_lerp(a, b, t) mix((a), (b), (t))
+#define pdfsim_lerp(a, b, t) ((a) * (1.0f - (t)) + (b) * (t))
 #define pdfsim_saturate(x) clamp((x), 0.0f, 1.0f)
 #define pdfsim_fract(x) fract(x)
 #define pdfsim_rsqrt(x) inversesqrt(x)
@@ -71,7 +71,7 @@
 #define PDFSIM_INOUT(T) inout T
 #define PDFSIM_FUNC
 #define PDFSIM_CONST static const
-#define pdfsim_lerp(a, b, t) lerp((a), (b), (t))
+#define pdfsim_lerp(a, b, t) ((a) * (1.0f - (t)) + (b) * (t))
 #define pdfsim_saturate(x) saturate(x)
 #define pdfsim_fract(x) frac(x)
 #define pdfsim_rsqrt(x) rsqrt(x)
@@ -115,8 +115,8 @@ using std::cos;
 using std::acos;
 using std::pow;
 using std::ceil;
-inline float pdfsim_lerp(float a, float b, float t) { return a + (b - a) * t; }
-inline glm::vec3 pdfsim_lerp(glm::vec3 a, glm::vec3 b, float t) { return glm::mix(a, b, t); }
+inline float pdfsim_lerp(float a, float b, float t) { return a * (1.0f - t) + b * t; }
+inline glm::vec3 pdfsim_lerp(glm::vec3 a, glm::vec3 b, float t) { return a * (1.0f - t) + b * t; }
 inline float pdfsim_saturate(float x) { return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x); }
 inline float pdfsim_fract(float x) { return x - std::floor(x); }
 inline float pdfsim_rsqrt(float x) { return 1.0f / std::sqrt(x); }

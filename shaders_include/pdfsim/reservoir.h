@@ -55,8 +55,8 @@ PDFSIM_FUNC pdfsim_bool pdfsim_reservoir_stream(PDFSIM_INOUT(PdfsimReservoir) r,
                                                pdfsim_float weight, pdfsim_float confidence, pdfsim_float u)
 {
     pdfsim_float w = light_id != PDFSIM_INVALID_LIGHT ? pdfsim_sanitize_weight(weight) : 0.0f;
-    r.M = min(r.M + pdfsim_sanitize_weight(confidence), PDFSIM_RESERVOIR_MAX_M);
-    r.weight_sum = min(r.weight_sum + w, PDFSIM_FLT_MAX);
+    r.M = min(pdfsim_sanitize_weight(r.M) + pdfsim_sanitize_weight(confidence), PDFSIM_RESERVOIR_MAX_M);
+    r.weight_sum = min(pdfsim_sanitize_weight(r.weight_sum) + w, PDFSIM_FLT_MAX);
     pdfsim_bool take = w > 0.0f && pdfsim_clamp_finite(u, 0.0f, 1.0f) * r.weight_sum < w;
     if (take)
     {
@@ -114,7 +114,7 @@ PDFSIM_FUNC void pdfsim_reservoir_finalize(PDFSIM_INOUT(PdfsimReservoir) r, pdfs
 // Caps the confidence at `cap` (history length control: RTXDI caps at 20 x the current M).
 PDFSIM_FUNC void pdfsim_reservoir_cap_m(PDFSIM_INOUT(PdfsimReservoir) r, pdfsim_float cap)
 {
-    r.M = min(r.M, pdfsim_sanitize_weight(cap));
+    r.M = min(pdfsim_sanitize_weight(r.M), pdfsim_sanitize_weight(cap));
 }
 
 // Packed form, 16 bytes per pixel:

@@ -226,12 +226,19 @@ PDFSIM_FUNC pdfsim_float3 pdfsim_vmf_sample(PdfsimVmf lobe, pdfsim_float2 u)
     else
         t = -pdfsim_log1p(-(1.0f - u0) * (-pdfsim_expm1(-2.0f * k))) / k;
     t = pdfsim_clamp_finite(t, 0.0f, 2.0f);
-    pdfsim_float sin_theta = pdfsim_safe_sqrt(t * (2.0f - t));
+    // s = 1 + cos(theta) = 2 - t, formed directly where t is near 2 (broad lobes, u0 near 0).
+    pdfsim_float s = 2.0f - t;
+    if (k < PDFSIM_VMF_SMALL_SHARPNESS)
+        s = 2.0f * u0;
+    else if (k < 40.0f)
+        s = pdfsim_clamp_finite(pdfsim_log1p(u0 * pdfsim_expm1(2.0f * k)) / k, 0.0f, 2.0f);
+    pdfsim_float sin_theta = pdfsim_safe_sqrt(t * s);
+    pdfsim_float cos_theta = t <= 1.0f ? 1.0f - t : s - 1.0f;
     pdfsim_float phi = PDFSIM_TWO_PI * u1;
     pdfsim_float3 tx;
     pdfsim_float3 ty;
     pdfsim_orthonormal_basis(mu, tx, ty);
-    pdfsim_float3 w = tx * (sin_theta * cos(phi)) + ty * (sin_theta * sin(phi)) + mu * (1.0f - t);
+    pdfsim_float3 w = tx * (sin_theta * cos(phi)) + ty * (sin_theta * sin(phi)) + mu * cos_theta;
     return pdfsim_safe_normalize(w, mu);
 }
 

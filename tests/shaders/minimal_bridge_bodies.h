@@ -1,0 +1,88 @@
+// tests/shaders/minimal_bridge_bodies.h - bodies of every pdfsim_bridge_* function for the
+// header compile tests. Each body can be left out by defining PDFSIM_TEST_OMIT_<function name>:
+// the negative test (expect_missing_body.cmake) does that and expects glslang to name the
+// function. The values are simple but depend on the inputs, so nothing folds away.
+#ifndef PDFSIM_TEST_MINIMAL_BRIDGE_BODIES_H
+#define PDFSIM_TEST_MINIMAL_BRIDGE_BODIES_H
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_load_surface
+pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool previous_frame, PDFSIM_OUT(PdfsimBridgeSurface) surface)
+{
+    surface.position = pdfsim_float3(pdfsim_float(pixel.x), pdfsim_float(pixel.y), previous_frame ? 1.0f : 0.0f);
+    surface.normal = pdfsim_float3(0.0f, 0.0f, 1.0f);
+    surface.roughness = 0.5f;
+    return pixel.x >= 0 && pixel.y >= 0;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_surface_info
+PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface surface)
+{
+    PdfsimSurfaceInfo s;
+    s.normal = surface.normal;
+    s.linear_depth = 1.0f + surface.position.z;
+    s.roughness = surface.roughness;
+    s.albedo_luminance = 0.5f;
+    return s;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_sample_light
+pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface surface, pdfsim_float3 u, PDFSIM_OUT(pdfsim_uint) light_id,
+                                       PDFSIM_OUT(pdfsim_float2) light_uv, PDFSIM_OUT(pdfsim_float) source_pdf)
+{
+    light_id = u.x < 0.5f ? 0u : 1u;
+    light_uv = pdfsim_float2(u.y, u.z);
+    source_pdf = 0.5f + surface.roughness;
+    return true;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_target
+pdfsim_float pdfsim_bridge_target(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                  pdfsim_bool previous_frame)
+{
+    return (previous_frame ? 0.5f : 1.0f) * (pdfsim_float(light_id) + light_uv.x + light_uv.y) * surface.normal.z;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_sample_vector
+pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                          pdfsim_bool previous_frame)
+{
+    pdfsim_float3 p = pdfsim_float3(light_uv.x, light_uv.y, 4.0f + pdfsim_float(light_id) + (previous_frame ? 0.1f : 0.0f));
+    return p - surface.position;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_visible
+pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv)
+{
+    return light_id == 0u || light_uv.x > surface.roughness;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_load_reservoir
+pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir)
+{
+    reservoir = pdfsim_reservoir_empty();
+    reservoir.light_id = pdfsim_uint(pixel.x) & 1u;
+    reservoir.target = 1.0f;
+    reservoir.W = 1.0f;
+    reservoir.M = 1.0f;
+    return pixel.y >= 0;
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_load_lobe_state
+pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLobeState) lobe)
+{
+    lobe = pdfsim_lobe_state_reset();
+    lobe.mean = pdfsim_float3(0.0f, 0.0f, 0.5f);
+    lobe.weight = 1.0f;
+    lobe.count = pdfsim_float(pixel.x & 7);
+    return true;
+}
+#endif
+
+#endif

@@ -1,0 +1,10 @@
+// Uses of core.h: everything in the core headers.
+#include "uses/platform.inc"
+#include "uses/math.inc"
+#include "uses/packing.inc"
+#include "uses/rng.inc"
+#include "uses/params.inc"
+#include "uses/reservoir.inc"
+#include "uses/vmf.inc"
+#include "uses/direction_estimator.inc"
+#include "uses/heuristics.inc"
