@@ -131,33 +131,49 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_mean_cosine(pdfsim_float k)
     return (1.0f + e) / (-pdfsim_expm1(-2.0f * k)) - 1.0f / k;
 }
 
-// Product integral I = integral of V_a V_b over the sphere, in 1/sr:
-// I = A(ka) A(kb) / (2 pi A(kd)) * exp(kd - ka - kb), kd = |ka mu_a + kb mu_b|
-// [closed form: Tsai and Shih 2006]. The exponent is formed as
-// -2 ka kb (1 - cos) / (kd + ka + kb) <= 0, so it never overflows and is exact near identity.
-PDFSIM_FUNC pdfsim_float pdfsim_vmf_product_integral(PdfsimVmf a, PdfsimVmf b)
+// What the product integral and the similarity of two lobes share: the clamped sharpnesses,
+// kd = |ka mu_a + kb mu_b| (the sharpness of the product lobe, formed as a vector length so
+// opposite axes stay accurate) and the exponent kd - ka - kb <= 0, formed without cancellation as
+// -2 ka kb (1 - cos) / (kd + ka + kb) with 1 - cos = |mu_a - mu_b|^2 / 2 (exact near identity).
+struct PdfsimVmfPair
 {
-    pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
-    pdfsim_float kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
+    pdfsim_float ka;        // clamped sharpness of a
+    pdfsim_float kb;        // clamped sharpness of b
+    pdfsim_float kd;        // |ka mu_a + kb mu_b|
+    pdfsim_float exponent;  // kd - ka - kb, in [-2 max(ka, kb), 0]
+};
+
+PDFSIM_FUNC PdfsimVmfPair pdfsim_vmf_pair(PdfsimVmf a, PdfsimVmf b)
+{
+    PdfsimVmfPair q;
+    q.ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
+    q.kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
     pdfsim_float3 ma = pdfsim_safe_normalize(a.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
     pdfsim_float3 mb = pdfsim_safe_normalize(b.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
-    pdfsim_float kd = length(ma * ka + mb * kb);
-    pdfsim_float sum = kd + ka + kb;
-    pdfsim_float expo = sum > 0.0f ? -2.0f * ka * kb * pdfsim_one_minus_cos(ma, mb) / sum : 0.0f;
-    return pdfsim_vmf_a(ka) * pdfsim_vmf_a(kb) / (PDFSIM_TWO_PI * pdfsim_vmf_a(kd)) * exp(expo);
+    q.kd = length(ma * q.ka + mb * q.kb);
+    pdfsim_float sum = q.kd + q.ka + q.kb;
+    q.exponent = sum > 0.0f ? -2.0f * q.ka * q.kb * pdfsim_one_minus_cos(ma, mb) / sum : 0.0f;
+    return q;
+}
+
+// Product integral I = integral of V_a V_b over the sphere, in 1/sr:
+// I = A(ka) A(kb) / (2 pi A(kd)) * exp(kd - ka - kb) [closed form: Tsai and Shih 2006], with the
+// terms of pdfsim_vmf_pair, so it never overflows.
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_product_integral(PdfsimVmf a, PdfsimVmf b)
+{
+    PdfsimVmfPair q = pdfsim_vmf_pair(a, b);
+    return pdfsim_vmf_a(q.ka) * pdfsim_vmf_a(q.kb) / (PDFSIM_TWO_PI * pdfsim_vmf_a(q.kd)) * exp(q.exponent);
 }
 
 // Normalized similarity S = I_ab / sqrt(I_aa I_bb) = sqrt(A(2ka) A(2kb)) / A(kd) * exp(kd - ka - kb)
 // in [0, 1]; S = 1 only for identical lobes (and for any two uniform lobes). Exact form.
 PDFSIM_FUNC pdfsim_float pdfsim_vmf_similarity(PdfsimVmf a, PdfsimVmf b)
 {
-    pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
-    pdfsim_float kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
-    pdfsim_float3 ma = pdfsim_safe_normalize(a.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
-    pdfsim_float3 mb = pdfsim_safe_normalize(b.axis, pdfsim_float3(0.0f, 0.0f, 1.0f));
-    pdfsim_float kd = length(ma * ka + mb * kb);
-    pdfsim_float sum = kd + ka + kb;
-    pdfsim_float expo = sum > 0.0f ? -2.0f * ka * kb * pdfsim_one_minus_cos(ma, mb) / sum : 0.0f;
+    PdfsimVmfPair q = pdfsim_vmf_pair(a, b);
+    pdfsim_float ka = q.ka;
+    pdfsim_float kb = q.kb;
+    pdfsim_float kd = q.kd;
+    pdfsim_float expo = q.exponent;
     // Identical lobes (and any two uniform ones) give exactly 1: the rounding of kd and of the
     // square roots would otherwise leave 1 - 6e-8, which S^beta turns into 1 - 2e-6.
     if (expo == 0.0f && ka == kb) return 1.0f;

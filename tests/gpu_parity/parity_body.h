@@ -665,6 +665,15 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         break;
     }
     case 91u: parity_out_reservoir(o, pdfsim_reservoir_sanitize(parity_reservoir(row, 4u, 8u))); break;
+    case 92u:
+    {
+        PdfsimVmfPair q = pdfsim_vmf_pair(parity_vmf(row, 0u), parity_vmf(row, 4u));
+        PARITY_STORE_F(o, q.ka);
+        PARITY_STORE_F(o + 1u, q.kb);
+        PARITY_STORE_F(o + 2u, q.kd);
+        PARITY_STORE_F(o + 3u, q.exponent);
+        break;
+    }
 #endif
     default: break;
     }

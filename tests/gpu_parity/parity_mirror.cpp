@@ -431,6 +431,7 @@ const std::vector<FunctionInfo>& functions()
         {89, "pdfsim_clamp_finite (row bounds)", "math", kRel, kRelOnly, all_rows},
         {90, "pdfsim_prescale (finite input)", "math", kRel, kRelOnly, finite_vector0},
         {91, "pdfsim_reservoir_sanitize", "reservoir", kRel, kRelOnly, all_rows},
+        {92, "pdfsim_vmf_pair", "vmf", kRel, kRelOnly, all_rows},
     };
     return list;
 }

@@ -6,7 +6,7 @@
     acc_f += pdfsim_vmf_clamp_sharpness(T_F(23)) + pdfsim_vmf_a(a.sharpness) + pdfsim_vmf_log_normalization(a.sharpness);
     acc_f += pdfsim_vmf_normalization(b.sharpness) + pdfsim_one_minus_cos(a.axis, b.axis) + pdfsim_vmf_eval(a, b.axis);
     acc_f += pdfsim_vmf_sharpness_from_mean_length(T_F(24)) + pdfsim_vmf_mean_cosine(a.sharpness);
-    acc_f += pdfsim_vmf_product_integral(a, b) + pdfsim_vmf_similarity(a, u);
+    acc_f += pdfsim_vmf_product_integral(a, b) + pdfsim_vmf_similarity(a, u) + pdfsim_vmf_pair(a, b).exponent;
     acc_f += pdfsim_vmf_similarity_large_sharpness(a, b) + pdfsim_vmf_smooth(a, T_F(25)).sharpness;
     acc_f += pdfsim_vmf_acceptance(T_F(26), T_F(27), T_U(16) != 0u, T_F(28));
     acc_f += pdfsim_vmf_sample(a, pdfsim_float2(T_F(29), T_F(30))).x;
