@@ -1,0 +1,49 @@
+# Benchmarks (docs/performance.md, scripts/bench.sh) and the smoke tests that keep them building
+# and running. The smoke tests check only that the programs run and exit 0: no timing assertions.
+#
+#   pdfsim_bench_cpu  Google Benchmark, core functions on one CPU thread          (label cpu)
+#   pdfsim_bench_gpu  neighbour-rejection compute pass, GLSL and HLSL, timestamps  (label gpu,
+#                     only with PDFSIM_GPU_TESTS)
+
+find_package(benchmark REQUIRED)
+
+add_executable(pdfsim_bench_cpu bench_cpu.cpp)
+target_link_libraries(pdfsim_bench_cpu PRIVATE pdfsim::pdfsim pdfsim_warnings benchmark::benchmark)
+
+add_test(NAME bench.cpu_smoke COMMAND pdfsim_bench_cpu --benchmark_min_time=0.01)
+set_tests_properties(bench.cpu_smoke PROPERTIES LABELS cpu TIMEOUT 300)
+
+if(DEFINED PDFSIM_GPU_TESTS AND NOT PDFSIM_GPU_TESTS)
+    return()
+endif()
+
+# One SPIR-V per language and variant (0 geometric, 1 similarity, 2 hybrid) of the same kernel.
+set(_bench_spv_defs "")
+set(_bench_spv_targets "")
+foreach(_lang GLSL HLSL)
+    if(_lang STREQUAL "GLSL")
+        set(_src shaders/neighbour_bench.comp)
+    else()
+        set(_src shaders/neighbour_bench.hlsl)
+    endif()
+    foreach(_variant 0 1 2)
+        set(_t pdfsim_bench_${_lang}_${_variant})
+        pdfsim_add_shader(${_t}
+            SOURCE ${_src}
+            LANG ${_lang}
+            STAGE comp
+            DEFINES PDFSIM_BENCH_VARIANT=${_variant})
+        list(APPEND _bench_spv_targets ${_t})
+        list(APPEND _bench_spv_defs
+            "PDFSIM_BENCH_SPV_${_lang}_${_variant}=\"$<TARGET_PROPERTY:${_t},PDFSIM_SPIRV_FILE>\"")
+    endforeach()
+endforeach()
+
+add_executable(pdfsim_bench_gpu bench_gpu.cpp)
+target_include_directories(pdfsim_bench_gpu PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(pdfsim_bench_gpu PRIVATE pdfsim::pdfsim pdfsim_warnings pdfsim_vk_test_support)
+target_compile_definitions(pdfsim_bench_gpu PRIVATE ${_bench_spv_defs})
+add_dependencies(pdfsim_bench_gpu ${_bench_spv_targets})
+
+add_test(NAME bench.gpu_smoke COMMAND pdfsim_bench_gpu --size 64x64 --repeats 2)
+set_tests_properties(bench.gpu_smoke PROPERTIES LABELS gpu TIMEOUT 600)
