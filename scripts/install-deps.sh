@@ -8,7 +8,7 @@ packages=(
     build-essential cmake ninja-build git pkg-config
     libglm-dev glslang-tools glslang-dev libvulkan-dev
     mesa-vulkan-drivers vulkan-validationlayers spirv-tools vulkan-tools
-    catch2 libbenchmark-dev nlohmann-json3-dev python3
+    catch2 libbenchmark-dev python3
 )
 
 missing=()

@@ -19,8 +19,10 @@
 // Largest history count the packed form can hold (7 bits in quarter frames). The cap
 // (PdfsimParams.estimator_cap) must be at most PDFSIM_LOBE_MAX_COUNT - 1.
 PDFSIM_CONST pdfsim_float PDFSIM_LOBE_MAX_COUNT = 31.75f;
-// Range of the stored weight sum (packed with a 6-bit exponent): incoming weights are clamped
-// into it too, so the ratio between history and a new sample is kept.
+// Range of the stored weight sum (packed with a 6-bit exponent, so 2^-31..2^32 [chosen here]).
+// Incoming weights are clamped into it too, so the ratio between history and a new sample is kept
+// for weights inside the range; weights below 2^-31 (or above 4e9) all count as the bound, so
+// keep p^ W of a typical sample in that range (scale the target function if needed).
 PDFSIM_CONST pdfsim_float PDFSIM_LOBE_MIN_WEIGHT = 4.656612873e-10f;  // 2^-31
 PDFSIM_CONST pdfsim_float PDFSIM_LOBE_MAX_WEIGHT = 4.0e9f;            // below 2^32
 

@@ -1,8 +1,8 @@
 // pdfsim/heuristics.h - neighbour rejection heuristics, each an acceptance weight in [0, 1].
 //
 // The spatial pass multiplies a neighbour's confidence M by the weight (in the selection and
-// in the normalization), so 1 keeps the neighbour, 0 rejects it, and values between blend
-// [paper-notes.md s.3, second-hand reading of the paper]. The previous heuristics look at
+// in the normalization; hard pairwise MIS thresholds it instead), so 1 keeps the neighbour, 0
+// rejects it, and values between blend [paper-notes.md s.3, second-hand reading of the paper]. The previous heuristics look at
 // geometry and material only; the PDF similarity compares the lobes of the normalized target
 // pdfs, which see visibility and the BSDF [Tokuyoshi 2023].
 #ifndef PDFSIM_HEURISTICS_H

@@ -7,7 +7,7 @@
 
 struct PdfsimInitialResult
 {
-    PdfsimReservoir reservoir;      // the lighting reservoir (M = 1: one RIS sample; M = 0 when no candidate was usable)
+    PdfsimReservoir reservoir;      // the lighting reservoir (M = 1: one RIS sample, also when it found nothing)
     pdfsim_float3 estimator_dir;    // unit direction to the estimator's sample (0 when none)
     pdfsim_float estimator_weight;  // its resampling weight p^ W, 0 when occluded or none
     pdfsim_uint shadow_rays;        // rays traced here (for ray-budget accounting)
@@ -16,7 +16,7 @@ struct PdfsimInitialResult
 // Resampled importance sampling [Talbot 2005; Bitterli 2020] over p.initial_candidates
 // candidates (clamped to 1..PDFSIM_MAX_INITIAL_CANDIDATES) drawn by pdfsim_bridge_sample_light.
 // RIS weight target / source_pdf; W = weight_sum / (N target); the reservoir leaves with M = 1
-// (M = 0 and no sample when every candidate had zero weight).
+// (with no sample and W = 0 when every candidate had zero weight).
 // Visibility reuse (p.visibility_reuse != 0): one shadow ray tests the selected sample and an
 // occluded sample gets W = 0 (M is kept) [Bitterli 2020].
 // The estimator's sample: with PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT a second selection over the
@@ -54,7 +54,9 @@ PDFSIM_FUNC PdfsimInitialResult pdfsim_initial_sampling(PdfsimBridgeSurface surf
     }
     pdfsim_reservoir_finalize(r, r.M);
     pdfsim_reservoir_finalize(e, e.M);
-    r.M = r.light_id != PDFSIM_INVALID_LIGHT ? 1.0f : 0.0f;
+    // One RIS sample, found or not: an empty result is still one sample (of zero contribution),
+    // and dropping it from M would bias the 1/M and MIS merges upwards.
+    r.M = 1.0f;
 
     PdfsimInitialResult res;
     res.shadow_rays = 0u;

@@ -3,7 +3,7 @@
 // Layout rules (why): every member is a 32-bit scalar or a uint vector of 2/4 components,
 // so std140, std430, HLSL constant/structured buffers and C++ agree byte for byte with no
 // padding rules involved. include/pdfsim/pdfsim.hpp checks sizes and offsets with
-// static_assert and tests/gpu reads a PdfsimParams back on the GPU field by field.
+// static_assert and tests/gpu_parity reads a PdfsimParams back on the GPU field by field.
 // PdfsimParams is 112 bytes: it fits the 128-byte push-constant minimum of Vulkan.
 #ifndef PDFSIM_PARAMS_H
 #define PDFSIM_PARAMS_H
@@ -20,6 +20,7 @@ PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_HYBRID = 5u;      // similarity blende
 // PdfsimParams.normalization: how the spatial and temporal merges weight their inputs.
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_INV_M = 0u;          // 1/M, biased (the talk's setting)
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE = 1u;       // pairwise MIS, neighbour kept iff acceptance >= 0.5
+                                                                   // (PDFSIM_PAIRWISE_KEEP_THRESHOLD)
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE_SOFT = 2u;  // pairwise MIS, acceptance scales confidence (unbiased for
                                                                    // acceptance independent of the merged samples, docs/math.md s.9)
 
@@ -60,14 +61,18 @@ struct PdfsimParams
     pdfsim_float vmf_beta;          // exponent on the similarity; 30 [model, notes s.8; 2nd-hand says 10]
 
     pdfsim_float hard_threshold;    // S^beta threshold in HARD mode; 0.5 [notes s.8]
-    pdfsim_uint large_sharpness_approx;  // 1: spherical-Gaussian form of S [Iwasaki 2012]; default 0 (exact)
-    pdfsim_float hybrid_count_scale;  // N0 in c = clamp((min(n_a, n_b) - 1) / N0, 0, 1); 20 [talk, 2nd-hand]
+    pdfsim_uint large_sharpness_approx;  // 1: spherical-Gaussian form of S [Iwasaki 2012]; default 0 (exact, docs/math.md s.4)
+    pdfsim_float hybrid_count_scale;  // N0 in c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), in frames (LOBE) or
+                                      // candidates (RESERVOIR); 20 [talk, 2nd-hand, stated for M; not re-tuned
+                                      // for LOBE: cpu_frame --sweep found 8 better there, docs/math.md s.8]
     pdfsim_float estimator_cap;     // history count cap of the estimator, frames; 20 [2nd-hand]; 1..30.75 (packed count <= 31.75)
 
     pdfsim_float moving_light_lambda;  // lambda in exp(lambda (dot - 1)); 1000 [2nd-hand]; 0 turns it off
     pdfsim_float history_cap;       // temporal M cap, in units of the current M; 20 [RTXDI]
-    pdfsim_uint initial_candidates; // RIS candidates per pixel, 1..PDFSIM_MAX_INITIAL_CANDIDATES; 32
-    pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4
+    pdfsim_uint initial_candidates; // RIS candidates per pixel, 1..PDFSIM_MAX_INITIAL_CANDIDATES; 32 [chosen here;
+                                    // Bitterli 2020 used 32]
+    pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4 [the talk's 5 rpp
+                                    // mode: 4 neighbours + own sample, paper-notes s.5b]
 
     pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30]
     pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020]

@@ -24,13 +24,20 @@ PDFSIM_FUNC pdfsim_int2 pdfsim_spatial_offset(pdfsim_uint j, pdfsim_uint k, pdfs
     return pdfsim_int2(pdfsim_int(ox), pdfsim_int(oy));
 }
 
+// Hard pairwise MIS keeps a neighbour (with its full confidence) when its acceptance weight is at
+// least this. The geometric, material and Lin tests return exactly 0 or 1, so any value in (0, 1]
+// keeps their decisions; for soft weights (S^beta, the hybrid) 0.5 keeps a neighbour that is
+// "more accepted than not". [chosen here]
+PDFSIM_CONST pdfsim_float PDFSIM_PAIRWISE_KEEP_THRESHOLD = 0.5f;
+
 // Effective confidence of a neighbour with acceptance weight a and confidence m under the
-// normalization mode: 1/M and soft pairwise scale m by a; hard pairwise keeps m iff a >= 0.5.
+// normalization mode: 1/M and soft pairwise scale m by a; hard pairwise keeps m iff
+// a >= PDFSIM_PAIRWISE_KEEP_THRESHOLD.
 PDFSIM_FUNC pdfsim_float pdfsim_effective_confidence(pdfsim_float a, pdfsim_float m, pdfsim_uint normalization)
 {
     pdfsim_float aa = pdfsim_clamp_finite(a, 0.0f, 1.0f);
     pdfsim_float mm = pdfsim_sanitize_weight(m);
-    if (normalization == PDFSIM_NORMALIZATION_PAIRWISE) return aa >= 0.5f ? mm : 0.0f;
+    if (normalization == PDFSIM_NORMALIZATION_PAIRWISE) return aa >= PDFSIM_PAIRWISE_KEEP_THRESHOLD ? mm : 0.0f;
     return aa * mm;
 }
 

@@ -305,11 +305,41 @@ TEST_CASE("e2e: pairwise normalizations are unbiased with temporal reuse (indepe
             CHECK(std::abs(b.z_all) < 4.0);
             CHECK(std::abs(b.z_contact) < 4.0);
         }
+    // The soft mode with the lobe-based heuristics, wired so that the acceptance weights do not
+    // depend on the merged samples: the estimator makes its own selection (independent stream)
+    // and the spatial pass reads last frame's lobes. Asserted within 4 se.
+    for (pdfsim::pdfsim_uint h : {pdfsim::PDFSIM_HEURISTIC_SIMILARITY, pdfsim::PDFSIM_HEURISTIC_HYBRID})
+    {
+        std::vector<double> all, contact;
+        for (std::uint32_t s = 0; s < runs; ++s)
+        {
+            RunConfig cfg;
+            cfg.params = scene_default_params(32);
+            cfg.params.heuristic = h;
+            cfg.params.normalization = pdfsim::PDFSIM_NORMALIZATION_PAIRWISE_SOFT;
+            cfg.params.visibility_reuse = 0u;
+            cfg.params.estimator_sample = pdfsim::PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
+            cfg.spatial_uses_previous_lobes = true;
+            cfg.frames = frames;
+            cfg.shade_1rpp = false;
+            cfg.seed = 260 + s;
+            RunResult r = run_frames(w.scene, w.gbuffer, &w.ref, cfg);
+            REQUIRE(r.nonfinite == 0u);
+            all.push_back(mask_mean_luminance(r.rpp2.mean, w.ref.all_mask));
+            contact.push_back(mask_mean_luminance(r.rpp2.mean, w.ref.contact_mask));
+        }
+        const std::string name = config_name(h, pdfsim::PDFSIM_NORMALIZATION_PAIRWISE_SOFT) + ", independent estimator, last frame's lobes";
+        BiasRow b = bias_row(name, all, contact, w.ref);
+        INFO(name);
+        CHECK(std::abs(b.z_all) < 4.0);
+        CHECK(std::abs(b.z_contact) < 4.0);
+    }
     std::printf("  (%.2f s)\n", seconds_since(t0));
 }
 
 // The 1/M normalization (the talk's setting) is biased: measured with the estimators of the two
-// tests above and printed; only finiteness is asserted. Then the same at "1 rpp" and "2 rpp" with
+// tests above and printed; asserted: the darkening of the contact shadow at 2 rpp with the
+// geometric test (the talk's "darkening bias"). Then the same at "1 rpp" and "2 rpp" with
 // visibility reuse on (the configuration the talk shows), where the bias is the light leak (1 rpp)
 // and the darkening (2 rpp) in the contact shadow.
 TEST_CASE("e2e: the 1/M normalization's bias is measured", "[e2e][bias]")
@@ -360,7 +390,18 @@ TEST_CASE("e2e: the 1/M normalization's bias is measured", "[e2e][bias]")
             c2.push_back(mask_mean_luminance(r.rpp2.mean, w.ref.contact_mask));
         }
         bias_row(std::string("inv_m / ") + heuristic_name(h) + " 1 rpp", a1, c1, w.ref);
-        bias_row(std::string("inv_m / ") + heuristic_name(h) + " 2 rpp", a2, c2, w.ref);
+        BiasRow dark = bias_row(std::string("inv_m / ") + heuristic_name(h) + " 2 rpp", a2, c2, w.ref);
+        if (h == pdfsim::PDFSIM_HEURISTIC_GEOMETRIC)
+        {
+            // The talk's darkening bias: with visibility reuse and the final ray (2 rpp), 1/M with
+            // the geometric test darkens the image (measured -4.4 %, -6.2 se with 8 runs) and most
+            // of all the contact shadow (-16.6 %, but only -2.9 se: 8 runs over 30-odd pixels).
+            // Fixed seeds, so these are deterministic; 4 se on the image, 2 se on the shadow.
+            INFO("inv_m / geometric, 2 rpp: darkening");
+            CHECK(dark.rel_contact < dark.rel_all);  // darker in the contact shadow than overall
+            CHECK(dark.z_contact < -2.0);
+            if (kSlowdown == 1) CHECK(dark.z_all < -4.0);
+        }
     }
     std::printf("  (%.2f s)\n", seconds_since(t0));
 }

@@ -60,10 +60,10 @@ ld log_similarity_equal(ld k, ld theta)
 
 TEST_CASE("vmf: Banerjee sharpness against the exact maximum-likelihood sharpness", "[vmf][fit]")
 {
-    // Reference: ml_sharpness (bisection, double). The contract comment and paper-notes s.3
-    // say "over-estimates the ML k by at most about 4.3 % (near r = 0.7)". Measured on 20000 r
-    // in (0, 1): the overestimate is 4.4 % at r = 0.7 but peaks at 4.94 % near r = 0.80, so
-    // the comment is off; asserted is what holds: k_code / k_ml - 1 in [0, 0.05] wherever
+    // Reference: ml_sharpness (bisection, double). paper-notes s.3 says "over-estimates the ML
+    // k by at most about 4.3 % (near r = 0.7)". Measured on 20000 r in (0, 1): the overestimate
+    // is 4.4 % at r = 0.7 but peaks at 4.94 % near r = 0.80 (vmf.h's contract now says so);
+    // asserted is what holds: k_code / k_ml - 1 in [0, 0.05] wherever
     // k_ml < 1e5 (away from the 1e6 clamp), with the maximum in [0.049, 0.0495].
     Worst over;
     double min_ratio = 1.0;
