@@ -29,6 +29,9 @@ struct PdfsimBridgeSurface
 #include <pdfsim/stages.hpp>
 
 constexpr float kVisibleFrom = 0.3f;
+// Lower end of the target's support (0: the whole [0, 1]); the last test case raises it so that
+// single-candidate RIS often finds nothing.
+float g_support_lo = 0.0f;
 
 pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2, pdfsim_bool, PdfsimBridgeSurface& surface)
 {
@@ -58,7 +61,7 @@ pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface, pdfsim_float3 u, pdf
 
 pdfsim_float pdfsim_bridge_target(PdfsimBridgeSurface, pdfsim_uint light_id, pdfsim_float2 light_uv, pdfsim_bool)
 {
-    return light_id == 0u ? toy::centre_target()(light_uv.x) : 0.0f;
+    return light_id == 0u ? toy::centre_target(g_support_lo, 1.0f)(light_uv.x) : 0.0f;
 }
 
 pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2 light_uv, pdfsim_bool)
@@ -117,4 +120,46 @@ TEST_CASE("statistics: pdfsim_initial_sampling is unbiased, with and without vis
             CHECK(bad_m == 0);
             CHECK(std::abs(z) <= 4.0);
         }
+}
+
+// An initial reservoir that found no usable candidate still stands for one RIS sample (M = 1):
+// merging K such reservoirs of the same pixel with the 1/M combine must stay unbiased. With one
+// candidate per reservoir and the target zero on [0, 0.6) (the uniform-ish source lands there 51 %
+// of the time) about half the reservoirs are empty; if they counted as M = 0 the merged estimate
+// would be biased up by about 2x. Hypothesis: E[f_c(y) W] = integral of f_c over [0.6, 1];
+// z = (mean - expected) / sigma, |z| <= 4, N = 10^5 merges of K = 4.
+TEST_CASE("statistics: empty initial reservoirs count as one sample in the 1/M merge", "[statistics]")
+{
+    using namespace initial_scene;
+    g_support_lo = 0.6f;
+    PdfsimParams p = pdfsim_params_default();
+    p.initial_candidates = 1u;
+    p.visibility_reuse = 0u;
+    const double expected = toy::centre_integral(0.6, 1.0);
+    PdfsimBridgeSurface s{0};
+    stats::Accumulator acc;
+    std::mt19937 g(20261213u);
+    long long empties = 0, total = 0;
+    for (long long t = 0; t < 100000; ++t)
+    {
+        PdfsimReservoir merged = pdfsim_reservoir_empty();
+        for (std::uint32_t k = 0; k < 4u; ++k)
+        {
+            p.frame_index = static_cast<std::uint32_t>(t * 4 + k);
+            PdfsimReservoir r = pdfsim_initial_sampling(s, glm::uvec2(5u, 7u), p).reservoir;
+            empties += r.light_id == PDFSIM_INVALID_LIGHT || !(r.W > 0.0f);
+            ++total;
+            float t_here = r.light_id != PDFSIM_INVALID_LIGHT ? pdfsim_bridge_target(s, r.light_id, r.light_uv, false) : 0.0f;
+            pdfsim_reservoir_combine(merged, r, t_here, r.M, r.M, stats::uniform01(g));
+        }
+        pdfsim_reservoir_finalize(merged, merged.M);
+        acc.add(toy::centre_estimate(merged));
+    }
+    g_support_lo = 0.0f;
+    const double z = (acc.mean - expected) / acc.sigma();
+    std::printf("[statistics] 1/M merge of 4 single-candidate initial reservoirs (%.0f %% empty): mean %.5f, "
+                "expected %.5f, z %+.2f\n",
+                100.0 * double(empties) / double(total), acc.mean, expected, z);
+    CHECK(empties > total / 4);  // the case this test is about actually occurs
+    CHECK(std::abs(z) <= 4.0);
 }
