@@ -396,11 +396,11 @@ TEST_CASE("e2e: the 1/M normalization's bias is measured", "[e2e][bias]")
             // The talk's darkening bias: with visibility reuse and the final ray (2 rpp), 1/M with
             // the geometric test darkens the image (measured -4.4 %, -6.2 se with 8 runs) and most
             // of all the contact shadow (-16.6 %, but only -2.9 se: 8 runs over 30-odd pixels).
-            // Fixed seeds, so these are deterministic; 4 se on the image, 2 se on the shadow.
+            // Fixed seeds, so these are deterministic; 4 se on the image, 2 se on the shadow (full run).
             INFO("inv_m / geometric, 2 rpp: darkening");
             CHECK(dark.rel_contact < dark.rel_all);  // darker in the contact shadow than overall
-            CHECK(dark.z_contact < -2.0);
-            if (kSlowdown == 1) CHECK(dark.z_all < -4.0);
+            CHECK(dark.z_all < -4.0);                     // -5.6 se also in the shortened sanitizer run
+            if (kSlowdown == 1) CHECK(dark.z_contact < -2.0);  // -1.4 se only with the sanitizers' 4 runs
         }
     }
     std::printf("  (%.2f s)\n", seconds_since(t0));
