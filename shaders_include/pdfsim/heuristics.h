@@ -65,13 +65,27 @@ PDFSIM_FUNC pdfsim_float pdfsim_accept_lin(PdfsimSurfaceInfo a, PdfsimSurfaceInf
     return (rough && far_enough) ? geo : 0.0f;
 }
 
-// The PDF similarity of two lobes as used for rejection: both are smoothed with alpha, compared
-// exactly (or with the large-sharpness form when p.large_sharpness_approx != 0). In [0, 1].
+// The lobe of a pixel as the PDF-similarity test compares it: the Banerjee fit of its state's
+// mean (pdfsim_lobe_state_to_vmf) smoothed with p.vmf_alpha. A pass that compares one pixel with
+// many neighbours computes the pixel's own once (see pdfsim_acceptance_with_lobes).
+PDFSIM_FUNC PdfsimVmf pdfsim_comparison_lobe(PdfsimLobeState s, PdfsimParams p)
+{
+    return pdfsim_vmf_smooth(pdfsim_lobe_state_to_vmf(s), p.vmf_alpha);
+}
+
+// Similarity of two lobes that are already smoothed: exact, or the large-sharpness form when
+// p.large_sharpness_approx != 0. In [0, 1].
+PDFSIM_FUNC pdfsim_float pdfsim_comparison_similarity(PdfsimVmf smoothed_a, PdfsimVmf smoothed_b, PdfsimParams p)
+{
+    return p.large_sharpness_approx != 0u ? pdfsim_vmf_similarity_large_sharpness(smoothed_a, smoothed_b)
+                                          : pdfsim_vmf_similarity(smoothed_a, smoothed_b);
+}
+
+// The PDF similarity of two lobes as used for rejection: both are smoothed with alpha, then
+// compared by pdfsim_comparison_similarity. In [0, 1].
 PDFSIM_FUNC pdfsim_float pdfsim_lobe_similarity(PdfsimVmf a, PdfsimVmf b, PdfsimParams p)
 {
-    PdfsimVmf sa = pdfsim_vmf_smooth(a, p.vmf_alpha);
-    PdfsimVmf sb = pdfsim_vmf_smooth(b, p.vmf_alpha);
-    return p.large_sharpness_approx != 0u ? pdfsim_vmf_similarity_large_sharpness(sa, sb) : pdfsim_vmf_similarity(sa, sb);
+    return pdfsim_comparison_similarity(pdfsim_vmf_smooth(a, p.vmf_alpha), pdfsim_vmf_smooth(b, p.vmf_alpha), p);
 }
 
 // PDF-similarity acceptance [Tokuyoshi 2023]: S^beta (soft) or S^beta > hard_threshold (hard).
@@ -109,9 +123,18 @@ struct PdfsimNeighborInfo
                                     // light sample (Lin gating only), scene units
 };
 
-// The acceptance weight of neighbour b for pixel a under p.heuristic (PDFSIM_HEURISTIC_*).
-// An unknown heuristic value accepts (weight 1). Result in [0, 1].
-PDFSIM_FUNC pdfsim_float pdfsim_acceptance(PdfsimNeighborInfo a, PdfsimNeighborInfo b, PdfsimParams p)
+// True when p.heuristic compares lobes (SIMILARITY, HYBRID): only then are the comparison lobes
+// of pdfsim_acceptance_with_lobes read.
+PDFSIM_FUNC pdfsim_bool pdfsim_heuristic_uses_lobes(PdfsimParams p)
+{
+    return p.heuristic == PDFSIM_HEURISTIC_SIMILARITY || p.heuristic == PDFSIM_HEURISTIC_HYBRID;
+}
+
+// The acceptance weight of neighbour b for pixel a under p.heuristic (PDFSIM_HEURISTIC_*), with
+// both comparison lobes supplied (pdfsim_comparison_lobe of a.lobe and b.lobe; they are read only
+// when pdfsim_heuristic_uses_lobes(p)). An unknown heuristic value accepts (weight 1). In [0, 1].
+PDFSIM_FUNC pdfsim_float pdfsim_acceptance_with_lobes(PdfsimNeighborInfo a, PdfsimNeighborInfo b, PdfsimVmf lobe_a,
+                                                     PdfsimVmf lobe_b, PdfsimParams p)
 {
     pdfsim_uint h = p.heuristic;
     if (h == PDFSIM_HEURISTIC_NONE) return 1.0f;
@@ -120,9 +143,10 @@ PDFSIM_FUNC pdfsim_float pdfsim_acceptance(PdfsimNeighborInfo a, PdfsimNeighborI
     if (h == PDFSIM_HEURISTIC_MATERIAL)
         return geo * pdfsim_accept_material(a.surface, b.surface, p.roughness_threshold, p.albedo_threshold);
     if (h == PDFSIM_HEURISTIC_LIN) return pdfsim_accept_lin(a.surface, b.surface, b.connection_length, p);
-    if (h == PDFSIM_HEURISTIC_SIMILARITY || h == PDFSIM_HEURISTIC_HYBRID)
+    if (pdfsim_heuristic_uses_lobes(p))
     {
-        pdfsim_float s = pdfsim_accept_similarity(pdfsim_lobe_state_to_vmf(a.lobe), pdfsim_lobe_state_to_vmf(b.lobe), p);
+        pdfsim_float s = pdfsim_vmf_acceptance(pdfsim_comparison_similarity(lobe_a, lobe_b, p), p.vmf_beta,
+                                               p.acceptance == PDFSIM_ACCEPTANCE_HARD, p.hard_threshold);
         if (h == PDFSIM_HEURISTIC_SIMILARITY) return s;
         pdfsim_bool use_m = p.hybrid_count == PDFSIM_HYBRID_COUNT_RESERVOIR;
         pdfsim_float na = use_m ? a.reservoir_m : a.lobe.count;
@@ -130,6 +154,20 @@ PDFSIM_FUNC pdfsim_float pdfsim_acceptance(PdfsimNeighborInfo a, PdfsimNeighborI
         return pdfsim_accept_hybrid(geo, s, pdfsim_hybrid_factor(na, nb, p.hybrid_count_scale));
     }
     return 1.0f;
+}
+
+// The acceptance weight of neighbour b for pixel a under p.heuristic: pdfsim_acceptance_with_lobes
+// with the comparison lobes fitted here (the spatial pass fits its own pixel's lobe once instead).
+PDFSIM_FUNC pdfsim_float pdfsim_acceptance(PdfsimNeighborInfo a, PdfsimNeighborInfo b, PdfsimParams p)
+{
+    PdfsimVmf la = pdfsim_vmf_uniform();
+    PdfsimVmf lb = pdfsim_vmf_uniform();
+    if (pdfsim_heuristic_uses_lobes(p))
+    {
+        la = pdfsim_comparison_lobe(a.lobe, p);
+        lb = pdfsim_comparison_lobe(b.lobe, p);
+    }
+    return pdfsim_acceptance_with_lobes(a, b, la, lb, p);
 }
 
 #endif  // PDFSIM_HEURISTICS_H

@@ -50,7 +50,8 @@ struct PdfsimSpatialResult
 
 // Spatial resampling of the pixel's reservoir `canonical` (after temporal resampling) with
 // p.spatial_samples neighbours (<= PDFSIM_MAX_SPATIAL_SAMPLES) within p.spatial_radius pixels.
-// Each neighbour's acceptance weight a = pdfsim_acceptance(...) under p.heuristic scales its
+// Each neighbour's acceptance weight a (pdfsim_acceptance_with_lobes, the pixel's own lobe fitted
+// once) under p.heuristic scales its
 // confidence (pdfsim_effective_confidence). Normalizations:
 //  - PDFSIM_NORMALIZATION_INV_M: weights p^_c(y_i) W_i M'_i and W = sum / (p^_c(y) sum M'):
 //    the talk's biased setting (a neighbour whose sample is occluded here still counts in M);
@@ -78,6 +79,9 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     self_info.lobe = pdfsim_lobe_state_sanitize(lobe);
     self_info.reservoir_m = pdfsim_sanitize_weight(canonical.M);
     self_info.connection_length = 0.0f;
+    pdfsim_bool lobes_used = pdfsim_heuristic_uses_lobes(p);
+    // The pixel's own comparison lobe, fitted once for all neighbours.
+    PdfsimVmf self_lobe = lobes_used ? pdfsim_comparison_lobe(self_info.lobe, p) : pdfsim_vmf_uniform();
 
     // Pass 1: which neighbours exist and how much each is accepted.
     pdfsim_int2 nb_pixel[PDFSIM_MAX_SPATIAL_SAMPLES];
@@ -109,7 +113,8 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         other.connection_length = nr.light_id != PDFSIM_INVALID_LIGHT
                                       ? pdfsim_safe_length(pdfsim_bridge_sample_vector(surface, nr.light_id, nr.light_uv, false))
                                       : 0.0f;
-        pdfsim_float a = pdfsim_acceptance(self_info, other, p);
+        PdfsimVmf other_lobe = lobes_used ? pdfsim_comparison_lobe(other.lobe, p) : pdfsim_vmf_uniform();
+        pdfsim_float a = pdfsim_acceptance_with_lobes(self_info, other, self_lobe, other_lobe, p);
         res.acceptance_sum += a;
         nb_conf[j] = pdfsim_effective_confidence(a, nr.M, p.normalization);
         m_n += nb_conf[j];

@@ -506,6 +506,7 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
     }
     case 75u:
     case 76u:
+    case 94u:
     {
         PdfsimParams p = pdfsim_params_default();
         p.vmf_alpha = parity_f(row, 16u);
@@ -514,12 +515,16 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         p.large_sharpness_approx = parity_u(row, 0u) & 1u;
         p.acceptance = (parity_u(row, 0u) >> 1u) & 1u;
         if (fn == 75u) PARITY_STORE_F(o, pdfsim_lobe_similarity(parity_vmf(row, 0u), parity_vmf(row, 4u), p));
+        else if (fn == 94u) PARITY_STORE_F(o, pdfsim_comparison_similarity(parity_vmf(row, 0u), parity_vmf(row, 4u), p));
         else PARITY_STORE_F(o, pdfsim_accept_similarity(parity_vmf(row, 0u), parity_vmf(row, 4u), p));
         break;
     }
     case 77u: PARITY_STORE_F(o, pdfsim_hybrid_factor(parity_f(row, 0u), parity_f(row, 1u), parity_f(row, 2u))); break;
     case 78u: PARITY_STORE_F(o, pdfsim_accept_hybrid(parity_f(row, 0u), parity_f(row, 1u), parity_f(row, 2u))); break;
     case 79u:
+    case 93u:
+    case 95u:
+    case 96u:
     {
         PdfsimParams p = pdfsim_params_default();
         pdfsim_uint a = parity_u(row, 0u);
@@ -542,7 +547,12 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         nb.lobe.count = parity_f(row, 22u);
         nb.reservoir_m = parity_f(row, 23u);
         nb.connection_length = parity_f(row, 2u);
-        PARITY_STORE_F(o, pdfsim_acceptance(na, nb, p));
+        if (fn == 79u) PARITY_STORE_F(o, pdfsim_acceptance(na, nb, p));
+        else if (fn == 93u) parity_out_vmf(o, pdfsim_comparison_lobe(nb.lobe, p));
+        else if (fn == 96u) PARITY_STORE_F(o, pdfsim_heuristic_uses_lobes(p) ? 1.0f : 0.0f);
+        else
+            PARITY_STORE_F(o, pdfsim_acceptance_with_lobes(na, nb, pdfsim_comparison_lobe(na.lobe, p),
+                                                           pdfsim_comparison_lobe(nb.lobe, p), p));
         break;
     }
     // ---- spatial_resampling.h helpers ----

@@ -432,6 +432,10 @@ const std::vector<FunctionInfo>& functions()
         {90, "pdfsim_prescale (finite input)", "math", kRel, kRelOnly, finite_vector0},
         {91, "pdfsim_reservoir_sanitize", "reservoir", kRel, kRelOnly, all_rows},
         {92, "pdfsim_vmf_pair", "vmf", kRel, kRelOnly, all_rows},
+        {93, "pdfsim_comparison_lobe", "heuristics", kRel, kUnitFloor, all_rows},
+        {94, "pdfsim_comparison_similarity", "heuristics", kRel, kUnitFloor, all_rows},
+        {95, "pdfsim_acceptance_with_lobes (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, acceptance_dispatch_condition},
+        {96, "pdfsim_heuristic_uses_lobes", "heuristics", kRel, kRelOnly, all_rows},
     };
     return list;
 }

@@ -6,9 +6,10 @@
 // stream, neighbours outside the viewport skipped, as pdfsim_spatial_resampling does) and sums
 // their acceptance weights under one of three variants:
 //   BENCH_VARIANT_GEOMETRIC   pdfsim_accept_geometric on decoded G-buffer texels (16 B each)
-//   BENCH_VARIANT_SIMILARITY  pdfsim_lobe_state_unpack of packed lobe states (8 B each) and
-//                             pdfsim_accept_similarity with p's parameters
-//   BENCH_VARIANT_HYBRID      pdfsim_acceptance (p.heuristic, normally HYBRID) on both
+//   BENCH_VARIANT_SIMILARITY  pdfsim_lobe_state_unpack of packed lobe states (8 B each), their
+//                             comparison lobes (the pixel's own fitted once) and S^beta
+//   BENCH_VARIANT_HYBRID      pdfsim_acceptance_with_lobes (p.heuristic, normally HYBRID) on both,
+//                             the pixel's own comparison lobe fitted once (as the spatial pass does)
 // Only the data a variant needs is loaded; the shaders pass the variant as a compile-time
 // constant, so the other branches are dead code for the driver's compiler.
 //
@@ -75,9 +76,8 @@ PDFSIM_FUNC pdfsim_float bench_pixel(pdfsim_uint2 pixel, PdfsimParams p, pdfsim_
     self_info.connection_length = 0.0f;
     if (variant != BENCH_VARIANT_SIMILARITY) self_info.surface = bench_load_surface(index);
     if (variant != BENCH_VARIANT_GEOMETRIC) self_info.lobe = bench_load_lobe_state(index);
-    // The similarity variant fits the pixel's own lobe once; pdfsim_acceptance refits it per
-    // call (that is the SDK's cost for the hybrid).
-    PdfsimVmf self_vmf = pdfsim_lobe_state_to_vmf(self_info.lobe);
+    // The pixel's own comparison lobe is fitted once, as pdfsim_spatial_resampling does.
+    PdfsimVmf self_lobe = pdfsim_comparison_lobe(self_info.lobe, p);
 
     pdfsim_float sum = 0.0f;
     for (pdfsim_uint j = 0u; j < BENCH_NEIGHBOURS; ++j)
@@ -94,7 +94,9 @@ PDFSIM_FUNC pdfsim_float bench_pixel(pdfsim_uint2 pixel, PdfsimParams p, pdfsim_
         }
         else if (variant == BENCH_VARIANT_SIMILARITY)
         {
-            sum += pdfsim_accept_similarity(self_vmf, pdfsim_lobe_state_to_vmf(bench_load_lobe_state(q)), p);
+            PdfsimVmf other_lobe = pdfsim_comparison_lobe(bench_load_lobe_state(q), p);
+            sum += pdfsim_vmf_acceptance(pdfsim_comparison_similarity(self_lobe, other_lobe, p), p.vmf_beta,
+                                         p.acceptance == PDFSIM_ACCEPTANCE_HARD, p.hard_threshold);
         }
         else
         {
@@ -103,7 +105,7 @@ PDFSIM_FUNC pdfsim_float bench_pixel(pdfsim_uint2 pixel, PdfsimParams p, pdfsim_
             other.lobe = bench_load_lobe_state(q);
             other.reservoir_m = 1.0f;
             other.connection_length = 0.0f;
-            sum += pdfsim_acceptance(self_info, other, p);
+            sum += pdfsim_acceptance_with_lobes(self_info, other, self_lobe, pdfsim_comparison_lobe(other.lobe, p), p);
         }
     }
     return sum;

@@ -21,4 +21,7 @@
     acc_f += pdfsim_lobe_similarity(la, lb, p) + pdfsim_accept_similarity(la, lb, p);
     acc_f += pdfsim_accept_hybrid(T_F(51), T_F(52), pdfsim_hybrid_factor(a.lobe.count, b.lobe.count, p.hybrid_count_scale));
     acc_f += pdfsim_acceptance(a, b, p);
+    PdfsimVmf ca = pdfsim_comparison_lobe(a.lobe, p);
+    acc_f += pdfsim_acceptance_with_lobes(a, b, ca, pdfsim_comparison_lobe(b.lobe, p), p) + pdfsim_comparison_similarity(ca, ca, p);
+    acc_f += pdfsim_heuristic_uses_lobes(p) ? 1.0f : 0.0f;
 }
