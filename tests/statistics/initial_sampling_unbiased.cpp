@@ -39,15 +39,7 @@ pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2, pdfsim_bool, PdfsimBridgeSur
     return true;
 }
 
-PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface)
-{
-    PdfsimSurfaceInfo info;
-    info.normal = glm::vec3(0.0f, 0.0f, 1.0f);
-    info.linear_depth = 1.0f;
-    info.roughness = 0.5f;
-    info.albedo_luminance = 0.5f;
-    return info;
-}
+PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface) { return toy::flat_surface_info(); }
 
 pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface, pdfsim_float3 u, pdfsim_uint& light_id,
                                        pdfsim_float2& light_uv, pdfsim_float& source_pdf)

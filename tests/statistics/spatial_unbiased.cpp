@@ -91,23 +91,12 @@ pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool, PdfsimBri
     return true;
 }
 
-PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface)
-{
-    PdfsimSurfaceInfo info;
-    info.normal = glm::vec3(0.0f, 0.0f, 1.0f);
-    info.linear_depth = 1.0f;
-    info.roughness = 0.5f;
-    info.albedo_luminance = 0.5f;
-    return info;
-}
+PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface) { return toy::flat_surface_info(); }
 
 pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface, pdfsim_float3 u, pdfsim_uint& light_id,
                                        pdfsim_float2& light_uv, pdfsim_float& source_pdf)
 {
-    light_id = 0u;
-    light_uv = glm::vec2(u.x, 0.0f);
-    source_pdf = 1.0f;
-    return true;
+    return toy::uniform_candidate(u, light_id, light_uv, source_pdf);
 }
 
 pdfsim_float pdfsim_bridge_target(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "stats_util.hpp"
@@ -78,6 +79,28 @@ inline double centre_estimate(const pdfsim::PdfsimReservoir& r)
     return centre_integrand(static_cast<double>(r.light_uv.x)) * static_cast<double>(r.W);
 }
 
+// The surface every stage test's bridge reports: one flat diffuse surface, so the geometric
+// tests always pass and only the targets differ between pixels.
+inline pdfsim::PdfsimSurfaceInfo flat_surface_info()
+{
+    pdfsim::PdfsimSurfaceInfo info;
+    info.normal = glm::vec3(0.0f, 0.0f, 1.0f);
+    info.linear_depth = 1.0f;
+    info.roughness = 0.5f;
+    info.albedo_luminance = 0.5f;
+    return info;
+}
+
+// One candidate of the uniform source on [0, 1] (light 0, x = u.x), density 1.
+inline bool uniform_candidate(glm::vec3 u, std::uint32_t& light_id, glm::vec2& light_uv, float& source_pdf)
+{
+    light_id = 0u;
+    light_uv = glm::vec2(u.x, 0.0f);
+    source_pdf = 1.0f;
+    return true;
+}
+
 }  // namespace toy
+
 
 #endif  // PDFSIM_TESTS_STATISTICS_TOY_MODEL_HPP
