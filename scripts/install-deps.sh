@@ -9,6 +9,10 @@ packages=(
     libglm-dev glslang-tools glslang-dev libvulkan-dev
     mesa-vulkan-drivers vulkan-validationlayers spirv-tools vulkan-tools
     catch2 libbenchmark-dev python3
+    # Vulkan sample: EXR, JSON, PNG
+    libopenexr-dev libimath-dev python3-imath nlohmann-json3-dev libpng-dev
+    # charts and the test tooling's wheel download (DXC, Slang)
+    python3-matplotlib python3-numpy python3-pip
 )
 
 missing=()
