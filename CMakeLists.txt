@@ -89,6 +89,8 @@ endif()
 # Both trees merge into <prefix>/include/pdfsim.
 install(DIRECTORY include/pdfsim DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 install(DIRECTORY shaders_include/pdfsim DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+# The MIT license asks that its notice travel with every copy (share/doc/pdfsim/LICENSE by default).
+install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DOCDIR}")
 
 install(TARGETS pdfsim EXPORT pdfsimTargets)
 install(EXPORT pdfsimTargets

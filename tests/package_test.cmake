@@ -4,7 +4,8 @@
 # (a) installs <build> into <build>/package_test/prefix, (b) configures
 # integration_samples/minimal_consumer against it (Ninja) in <build>/package_test/build,
 # (c) builds it (C++ and both shaders through the installed pdfsim_add_shader),
-# (d) runs the consumer. Any failing step fails the test; its output is in the log.
+# (d) runs the consumer. Also checks that the LICENSE is installed unchanged. Any failing step
+# fails the test; its output is in the log.
 cmake_minimum_required(VERSION 3.20)
 
 foreach(_var PDFSIM_SOURCE_DIR PDFSIM_BINARY_DIR)
@@ -35,6 +36,18 @@ if(PDFSIM_CONFIG)
     list(APPEND _install_args --config "${PDFSIM_CONFIG}")
 endif()
 _step(install "${CMAKE_COMMAND}" ${_install_args})
+
+# The license travels with the package (MIT: the notice in all copies), unchanged.
+file(GLOB_RECURSE _licenses "${_prefix}/*/LICENSE")
+list(LENGTH _licenses _n_licenses)
+if(NOT _n_licenses EQUAL 1)
+    message(FATAL_ERROR "package test: expected one installed LICENSE under ${_prefix}, found ${_n_licenses}: ${_licenses}")
+endif()
+execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${_licenses}" "${PDFSIM_SOURCE_DIR}/LICENSE"
+    RESULT_VARIABLE _rc)
+if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "package test: the installed ${_licenses} differs from ${PDFSIM_SOURCE_DIR}/LICENSE")
+endif()
 
 set(_configure_args -S "${_consumer}" -B "${_build}" -G Ninja
     "-DCMAKE_PREFIX_PATH=${_prefix}"

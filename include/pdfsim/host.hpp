@@ -8,12 +8,15 @@
 
 namespace pdfsim {
 
-// Bytes of per-pixel state an engine allocates for one frame of `width` x `height` pixels:
-// one reservoir buffer and one lobe-state buffer. Double them for ping-pong history.
+// Bytes of ONE reservoir buffer for `width` x `height` pixels (16 bytes per pixel). An
+// integration keeps two (history and temporal output, pdfsim::FrameContext in frame_context.hpp):
+// FrameContext::total_bytes() is the whole.
 inline std::size_t reservoir_buffer_bytes(std::uint32_t width, std::uint32_t height)
 {
     return std::size_t(width) * height * sizeof(PdfsimPackedReservoir);
 }
+// Bytes of ONE lobe-state buffer for `width` x `height` pixels; an integration keeps two
+// (history and this frame's).
 inline std::size_t lobe_buffer_bytes(std::uint32_t width, std::uint32_t height)
 {
     return std::size_t(width) * height * sizeof(PdfsimPackedLobeState);
@@ -29,7 +32,7 @@ inline std::string validate_params(const PdfsimParams& p)
     if (p.acceptance > PDFSIM_ACCEPTANCE_HARD) return "acceptance must be PDFSIM_ACCEPTANCE_SOFT or _HARD";
     if (p.hybrid_count > PDFSIM_HYBRID_COUNT_RESERVOIR) return "hybrid_count must be PDFSIM_HYBRID_COUNT_LOBE or _RESERVOIR";
     if (!finite(p.normal_threshold) || p.normal_threshold < -1.0f || p.normal_threshold > 1.0f) return "normal_threshold must be a cosine in [-1, 1]";
-    if (!finite(p.depth_threshold) || p.depth_threshold < 0.0f) return "depth_threshold must be finite and >= 0";
+    if (!finite(p.depth_threshold) || p.depth_threshold < 0.0f) return "depth_threshold must be finite and >= 0 (0 turns the depth test off)";
     if (!finite(p.roughness_threshold) || p.roughness_threshold < 0.0f) return "roughness_threshold must be finite and >= 0";
     if (!finite(p.albedo_threshold) || p.albedo_threshold < 0.0f) return "albedo_threshold must be finite and >= 0";
     if (!finite(p.lin_min_roughness) || p.lin_min_roughness < 0.0f || p.lin_min_roughness > 1.0f) return "lin_min_roughness must be in [0, 1]";
@@ -48,6 +51,10 @@ inline std::string validate_params(const PdfsimParams& p)
     if (p.initial_candidates < 1 || p.initial_candidates > PDFSIM_MAX_INITIAL_CANDIDATES) return "initial_candidates must be in [1, 64]";
     if (p.spatial_samples > PDFSIM_MAX_SPATIAL_SAMPLES) return "spatial_samples must be in [0, 16]";
     if (!finite(p.spatial_radius) || p.spatial_radius < 1.0f) return "spatial_radius must be >= 1 pixel";
+    // A forgotten viewport (0, the pdfsim_params_default() value) would make every neighbour
+    // "outside the viewport" and silently turn spatial reuse off.
+    if (p.viewport_width == 0u || p.viewport_height == 0u)
+        return "viewport_width and viewport_height must be set (> 0 pixels) every frame; pdfsim_params_default() leaves them 0";
     if (p.estimator_sample > PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT) return "estimator_sample must be PDFSIM_ESTIMATOR_SAMPLE_SHARED or _INDEPENDENT";
     return std::string();
 }

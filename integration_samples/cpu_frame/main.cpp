@@ -293,6 +293,7 @@ int main(int argc, char** argv)
     if (opt.hybrid_scale >= 0.0) base.hybrid_count_scale = float(opt.hybrid_scale);
     if (opt.radius >= 0.0) base.spatial_radius = float(opt.radius);
     if (opt.estimator >= 0) base.estimator_sample = pdfsim::pdfsim_uint(opt.estimator);
+    base.viewport_width = base.viewport_height = pdfsim::pdfsim_uint(opt.size);  // run_frames sets it per frame too
     const std::string invalid = pdfsim::validate_params(base);
     if (!invalid.empty()) bad_argument("invalid parameters: " + invalid);
 

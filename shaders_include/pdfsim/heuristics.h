@@ -20,8 +20,11 @@ struct PdfsimSurfaceInfo
 };
 
 // Geometric test [Bitterli 2020; RTXDI; Falcor]: 1 when dot(n_a, n_b) >= normal_threshold and
-// |d_a - d_b| <= depth_threshold * max(d_a, d_b), else 0. Non-finite or non-positive depths and
-// zero normals reject.
+// |d_a - d_b| <= depth_threshold * max(d_a, d_b), else 0. depth_threshold <= 0 (or non-finite)
+// turns the depth test off, as in RTXDI (RTXDI_CompareRelativeDifference: "zero or negative
+// threshold makes test always succeed"), so thresholds port from RTXDI unchanged; a threshold of
+// exactly 0 would otherwise ask for bit-equal float depths, which no real G-buffer gives.
+// Non-finite or non-positive depths and zero normals reject.
 PDFSIM_FUNC pdfsim_float pdfsim_accept_geometric(PdfsimSurfaceInfo a, PdfsimSurfaceInfo b, pdfsim_float normal_threshold,
                                                 pdfsim_float depth_threshold)
 {
@@ -32,7 +35,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_accept_geometric(PdfsimSurfaceInfo a, PdfsimSurf
     pdfsim_float db = b.linear_depth;
     if (!(pdfsim_is_finite(da) && pdfsim_is_finite(db) && da > 0.0f && db > 0.0f)) return 0.0f;
     pdfsim_bool normal_ok = dot(na, nb) >= pdfsim_finite_or(normal_threshold, 1.0f);
-    pdfsim_bool depth_ok = abs(da - db) <= pdfsim_finite_or(depth_threshold, 0.0f) * max(da, db);
+    pdfsim_float t = pdfsim_finite_or(depth_threshold, 0.0f);
+    pdfsim_bool depth_ok = !(t > 0.0f) || abs(da - db) <= t * max(da, db);
     return (normal_ok && depth_ok) ? 1.0f : 0.0f;
 }
 

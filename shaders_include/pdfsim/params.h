@@ -51,7 +51,8 @@ struct PdfsimParams
     pdfsim_uint hybrid_count;       // PDFSIM_HYBRID_COUNT_*; default LOBE (notes s.8)
 
     pdfsim_float normal_threshold;  // cosine; accept when dot(n_a, n_b) >= it; 0.5 [RTXDI 3.0, Falcor]
-    pdfsim_float depth_threshold;   // relative; accept when |d_a - d_b| <= it * max(d_a, d_b); 0.1 [RTXDI]
+    pdfsim_float depth_threshold;   // relative; accept when |d_a - d_b| <= it * max(d_a, d_b); 0.1 [RTXDI];
+                                    // 0 turns the depth test off (as RTXDI reads a threshold <= 0)
     pdfsim_float roughness_threshold;  // relative roughness difference allowed; 0.5 [RTXDI sample]
     pdfsim_float albedo_threshold;  // absolute luminance difference allowed; 0.25 [RTXDI sample]
 

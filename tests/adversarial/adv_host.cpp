@@ -20,11 +20,21 @@ struct Bad
     const char* value;
 };
 
+// The defaults with a viewport: pdfsim_params_default() leaves it 0, which validate_params
+// rejects by itself (tests/host), so a block without one would be rejected for the wrong reason.
+PdfsimParams valid_defaults()
+{
+    PdfsimParams p = pdfsim_params_default();
+    p.viewport_width = 1920u;
+    p.viewport_height = 1080u;
+    return p;
+}
+
 void expect_rejected(const std::vector<Bad>& bad)
 {
     for (const Bad& b : bad)
     {
-        PdfsimParams p = pdfsim_params_default();
+        PdfsimParams p = valid_defaults();
         b.set(p);
         std::string msg = validate_params(p);
         INFO("field " << b.field << " = " << b.value << ": validate_params returned \"" << msg << "\"");
@@ -58,7 +68,7 @@ bool documented_valid(const PdfsimParams& p)
 
 TEST_CASE("adversarial: validate_params accepts the defaults and in-range variations", "[adversarial][host]")
 {
-    CHECK(validate_params(pdfsim_params_default()).empty());
+    CHECK(validate_params(valid_defaults()).empty());
     adv::Rng rng(0xad0401);
     Failures f("validate_params (in-range blocks)");
     const std::uint64_t n = adv::count(1000000) / 10;

@@ -1,0 +1,277 @@
+// pdfsim/frame_context.hpp - the per-frame bookkeeping of a pdfsim integration, on the host.
+//
+// What every engine otherwise writes by hand (after RTXDI's rtxdi::ReSTIRDIContext): the frame
+// index that seeds the random streams, the viewport, which buffer slot each pass reads and
+// writes this frame, the parameter block of each pass, and the buffer sizes. The engine owns
+// the GPU resources; this class only says which of them to bind. docs/integration.md walks
+// through one frame with it.
+//
+// The frame has two compute passes (docs/integration.md):
+//   Pass::temporal  pdfsim_initial_sampling + pdfsim_temporal_resampling, one dispatch: reads the
+//                   current and the previous G-buffer, the history reservoirs and history lobe
+//                   states; writes this frame's temporal reservoirs and lobe states.
+//   Pass::spatial   pdfsim_spatial_resampling: reads the current G-buffer, the temporal
+//                   reservoirs and a lobe-state slot (through pdfsim_bridge_load_reservoir /
+//                   _load_lobe_state); writes the final reservoirs that shading reads and that
+//                   the next frame's temporal pass reads as history.
+//
+// Slots (two of each kind; the engine allocates reservoir_slot_bytes() and lobe_slot_bytes()
+// per slot):
+//   reservoirs  R[h] holds the history. The temporal pass reads R[h] and writes R[1 - h]; the
+//               spatial pass reads R[1 - h] and writes R[h] again, so h stays. With the spatial
+//               pass off, R[1 - h] is the final output and h flips at end_frame().
+//   lobe states The temporal pass reads L[l] and writes L[1 - l]: another pixel's reprojection
+//               may still read the old L value of this pixel, so the update cannot be in place.
+//               The spatial pass reads L[1 - l] (this frame's lobes) or L[l] (the previous
+//               frame's, SpatialLobes::previous_frame). l flips at end_frame().
+//   G-buffers   G[g] is this frame's, G[1 - g] the previous frame's; g flips at end_frame().
+// No pass writes a slot it reads, and every slot a pass reads was written by an earlier pass (or
+// an earlier frame); the barrier between two passes is a compute-to-compute
+// shader-write -> shader-read barrier on the slots the earlier one wrote.
+//
+// Typical Vulkan frame loop:
+//   pdfsim::FrameContext ctx(width, height);              // once, and again on resize
+//   if (std::string e = ctx.validate(); !e.empty()) fail(e);
+//   per frame:
+//     const pdfsim::PassSlots t = ctx.slots(pdfsim::Pass::temporal);
+//     bind reservoirs[t.reservoir_read], reservoirs[t.reservoir_write], lobes[t.lobe_read],
+//          lobes[t.lobe_write], gbuffer[t.gbuffer_current], gbuffer[t.gbuffer_previous];
+//     push ctx.params(pdfsim::Pass::temporal) (+ t.history_valid); vkCmdDispatch(ctx.group_count_x(8), ctx.group_count_y(8), 1);
+//     barrier; same for Pass::spatial; barrier; shade from reservoirs[ctx.final_reservoir_slot()];
+//     ctx.end_frame();
+#ifndef PDFSIM_FRAME_CONTEXT_HPP
+#define PDFSIM_FRAME_CONTEXT_HPP
+
+#include <pdfsim/host.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace pdfsim {
+
+// Typed spellings of params.h's PDFSIM_* constants (the values are those constants, so they
+// cannot drift); write them into a PdfsimParams with to_param().
+enum class Heuristic : pdfsim_uint
+{
+    none = PDFSIM_HEURISTIC_NONE,
+    geometric = PDFSIM_HEURISTIC_GEOMETRIC,
+    material = PDFSIM_HEURISTIC_MATERIAL,
+    lin = PDFSIM_HEURISTIC_LIN,
+    similarity = PDFSIM_HEURISTIC_SIMILARITY,
+    hybrid = PDFSIM_HEURISTIC_HYBRID,
+};
+enum class Normalization : pdfsim_uint
+{
+    inv_m = PDFSIM_NORMALIZATION_INV_M,
+    pairwise = PDFSIM_NORMALIZATION_PAIRWISE,
+    pairwise_soft = PDFSIM_NORMALIZATION_PAIRWISE_SOFT,
+};
+enum class Acceptance : pdfsim_uint
+{
+    soft = PDFSIM_ACCEPTANCE_SOFT,
+    hard = PDFSIM_ACCEPTANCE_HARD,
+};
+enum class HybridCount : pdfsim_uint
+{
+    lobe = PDFSIM_HYBRID_COUNT_LOBE,
+    reservoir = PDFSIM_HYBRID_COUNT_RESERVOIR,
+};
+enum class EstimatorSample : pdfsim_uint
+{
+    shared = PDFSIM_ESTIMATOR_SAMPLE_SHARED,
+    independent = PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT,
+};
+template <class E>
+constexpr pdfsim_uint to_param(E e)
+{
+    return static_cast<pdfsim_uint>(e);
+}
+
+// The passes of one frame, in the order they run.
+enum class Pass : std::uint32_t
+{
+    temporal = 0,  // pdfsim_initial_sampling + pdfsim_temporal_resampling
+    spatial = 1,   // pdfsim_spatial_resampling
+};
+
+// Which lobe-state slot the spatial pass compares (docs/api.md, "One frame"): this frame's (the
+// estimator sample of this frame included; the default) or the previous frame's (decorrelated
+// from this frame's candidates, measured less biased with pairwise_soft in cpu_frame).
+enum class SpatialLobes : std::uint32_t
+{
+    current_frame = 0,
+    previous_frame = 1,
+};
+
+// The slot indices one pass binds this frame; no_slot where the pass does not use that kind.
+struct PassSlots
+{
+    static constexpr std::uint32_t no_slot = 0xffffffffu;
+    std::uint32_t reservoir_read = no_slot;   // temporal: history; spatial: temporal output
+    std::uint32_t reservoir_write = no_slot;  // temporal: temporal output; spatial: final output
+    std::uint32_t lobe_read = no_slot;        // temporal: history lobes; spatial: the lobes it compares
+    std::uint32_t lobe_write = no_slot;       // temporal only
+    std::uint32_t gbuffer_current = no_slot;  // this frame's G-buffer
+    std::uint32_t gbuffer_previous = no_slot; // last frame's G-buffer (temporal only)
+    bool history_valid = false;               // temporal: false on the first frame and after reset_history()
+};
+
+class FrameContext
+{
+public:
+    static constexpr std::uint32_t reservoir_slot_count = 2;
+    static constexpr std::uint32_t lobe_slot_count = 2;
+    static constexpr std::uint32_t gbuffer_slot_count = 2;
+
+    // A context for a width x height viewport whose passes start from `params` (the viewport and
+    // frame index fields are overwritten by the context). first_frame_index seeds the first
+    // frame's random streams (PdfsimParams.frame_index); it increments by 1 per end_frame().
+    explicit FrameContext(std::uint32_t width, std::uint32_t height, const PdfsimParams& params = pdfsim_params_default(),
+                          std::uint32_t first_frame_index = 0u)
+        : m_width(width), m_height(height), m_frame_index(first_frame_index)
+    {
+        set_params(params);
+    }
+
+    // A new viewport size: the engine reallocates every slot (the sizes change) and the next
+    // frame has no history.
+    void set_viewport(std::uint32_t width, std::uint32_t height)
+    {
+        m_width = width;
+        m_height = height;
+        reset_history();
+    }
+    std::uint32_t width() const { return m_width; }
+    std::uint32_t height() const { return m_height; }
+
+    // The same block for both passes, or one pass's own block (e.g. other thresholds for the
+    // temporal pass's disocclusion test than for the spatial neighbours).
+    void set_params(const PdfsimParams& params)
+    {
+        m_params[0] = params;
+        m_params[1] = params;
+    }
+    void set_params(Pass pass, const PdfsimParams& params) { m_params[index(pass)] = params; }
+
+    // The block to upload for `pass` this frame: the stored block with frame_index and the
+    // viewport of this context.
+    PdfsimParams params(Pass pass) const
+    {
+        PdfsimParams p = m_params[index(pass)];
+        p.frame_index = m_frame_index;
+        p.viewport_width = m_width;
+        p.viewport_height = m_height;
+        return p;
+    }
+
+    // Empty when both passes' blocks (as params() returns them) pass validate_params, else the
+    // first message, prefixed with the pass.
+    std::string validate() const
+    {
+        for (Pass pass : {Pass::temporal, Pass::spatial})
+        {
+            std::string e = validate_params(params(pass));
+            if (!e.empty()) return std::string(pass == Pass::temporal ? "temporal pass: " : "spatial pass: ") + e;
+        }
+        return std::string();
+    }
+
+    // Off: the temporal output is the final output (no spatial dispatch this frame).
+    void set_spatial_enabled(bool enabled) { m_spatial_enabled = enabled; }
+    bool spatial_enabled() const { return m_spatial_enabled; }
+    void set_spatial_lobes(SpatialLobes which) { m_spatial_lobes = which; }
+    SpatialLobes spatial_lobes() const { return m_spatial_lobes; }
+
+    std::uint32_t frame_index() const { return m_frame_index; }
+    // True when the previous frame's reservoirs, lobes and G-buffer exist (not on the first frame,
+    // not after reset_history()); the temporal pass passes it as PdfsimTemporalInput.history_valid.
+    bool history_valid() const { return m_history_valid; }
+
+    // Camera cut, teleport or resize: the next frame's temporal pass ignores the history.
+    void reset_history() { m_history_valid = false; }
+
+    // The slots `pass` binds this frame. The spatial pass's slots are those of an enabled
+    // spatial pass even when set_spatial_enabled(false) (the engine then skips its dispatch).
+    PassSlots slots(Pass pass) const
+    {
+        PassSlots s;
+        const std::uint32_t h = m_history_reservoir, t = 1u - m_history_reservoir;
+        const std::uint32_t lh = m_history_lobe, lc = 1u - m_history_lobe;
+        s.gbuffer_current = m_current_gbuffer;
+        if (pass == Pass::temporal)
+        {
+            s.reservoir_read = h;
+            s.reservoir_write = t;
+            s.lobe_read = lh;
+            s.lobe_write = lc;
+            s.gbuffer_previous = 1u - m_current_gbuffer;
+            s.history_valid = m_history_valid;
+        }
+        else
+        {
+            s.reservoir_read = t;
+            s.reservoir_write = h;
+            s.lobe_read = m_spatial_lobes == SpatialLobes::previous_frame ? lh : lc;
+        }
+        return s;
+    }
+
+    // The reservoir slot that shading reads this frame (and the next frame's history).
+    std::uint32_t final_reservoir_slot() const
+    {
+        return m_spatial_enabled ? m_history_reservoir : 1u - m_history_reservoir;
+    }
+
+    // Ends the frame: the frame index advances, the lobe and G-buffer slots flip, the reservoir
+    // history slot flips when the spatial pass was off, and the history becomes valid.
+    void end_frame()
+    {
+        m_history_reservoir = final_reservoir_slot();
+        m_history_lobe = 1u - m_history_lobe;
+        m_current_gbuffer = 1u - m_current_gbuffer;
+        m_history_valid = true;
+        ++m_frame_index;  // wraps at 2^32: the random streams only need it to change
+    }
+
+    // Workgroups to dispatch for a local size of (local_x, local_y) threads (0 counts as 1).
+    std::uint32_t group_count_x(std::uint32_t local_x) const { return groups(m_width, local_x); }
+    std::uint32_t group_count_y(std::uint32_t local_y) const { return groups(m_height, local_y); }
+
+    // Sizes. The engine's G-buffers are not counted (their layout is the engine's).
+    std::size_t pixel_count() const { return std::size_t(m_width) * m_height; }
+    std::size_t reservoir_slot_bytes() const { return reservoir_buffer_bytes(m_width, m_height); }
+    std::size_t lobe_slot_bytes() const { return lobe_buffer_bytes(m_width, m_height); }
+    static constexpr std::size_t bytes_per_pixel()
+    {
+        return reservoir_slot_count * sizeof(PdfsimPackedReservoir) + lobe_slot_count * sizeof(PdfsimPackedLobeState);
+    }
+    // Everything pdfsim keeps on the GPU for this viewport: both reservoir and both lobe slots.
+    std::size_t total_bytes() const
+    {
+        return reservoir_slot_count * reservoir_slot_bytes() + lobe_slot_count * lobe_slot_bytes();
+    }
+
+private:
+    static std::size_t index(Pass pass) { return pass == Pass::spatial ? 1u : 0u; }
+    static std::uint32_t groups(std::uint32_t n, std::uint32_t local)
+    {
+        const std::uint64_t l = local ? local : 1u;
+        return std::uint32_t((std::uint64_t(n) + l - 1u) / l);
+    }
+
+    std::uint32_t m_width = 0;
+    std::uint32_t m_height = 0;
+    std::uint32_t m_frame_index = 0;
+    PdfsimParams m_params[2] = {pdfsim_params_default(), pdfsim_params_default()};  // [Pass::temporal, Pass::spatial]
+    bool m_spatial_enabled = true;
+    SpatialLobes m_spatial_lobes = SpatialLobes::current_frame;
+    bool m_history_valid = false;
+    std::uint32_t m_history_reservoir = 0;  // h: the reservoir slot that holds the history
+    std::uint32_t m_history_lobe = 0;       // l: the lobe slot that holds the history
+    std::uint32_t m_current_gbuffer = 0;    // g: this frame's G-buffer slot
+};
+
+}  // namespace pdfsim
+
+#endif  // PDFSIM_FRAME_CONTEXT_HPP

@@ -1,0 +1,4 @@
+# tests/host: the host-side C++ helpers (include/pdfsim/frame_context.hpp, host.hpp) and the
+# geometric test's depth_threshold semantics that the host documents.
+pdfsim_add_catch_test(host_frame_context LABEL cpu SOURCES test_frame_context.cpp)
+pdfsim_add_catch_test(host_params LABEL cpu SOURCES test_host_params.cpp)

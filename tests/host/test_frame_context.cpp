@@ -1,0 +1,277 @@
+// tests/host/test_frame_context.cpp - pdfsim::FrameContext (include/pdfsim/frame_context.hpp).
+//
+// The slot bookkeeping is checked against a simulated GPU memory, not against the class's own
+// formulas: every slot holds a tag saying which frame and pass wrote it, each pass "runs" by
+// checking the tags of what it reads and writing its own tag, and the expected tags come from
+// the data flow of docs/integration.md (history = last frame's final output, the spatial pass
+// reads this frame's temporal output, ...). Sizes are checked against hand-computed byte counts.
+#include <catch2/catch.hpp>
+
+#include <pdfsim/frame_context.hpp>
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+using namespace pdfsim;
+
+namespace {
+
+// Who wrote a slot: frame number (-1: never written) and pass.
+struct Tag
+{
+    std::int64_t frame = -1;
+    int pass = -1;  // 0 temporal, 1 spatial, 2 G-buffer fill
+    bool operator==(const Tag& o) const { return frame == o.frame && pass == o.pass; }
+};
+constexpr int kTemporal = 0, kSpatial = 1, kGbuffer = 2;
+
+struct Memory
+{
+    Tag reservoirs[FrameContext::reservoir_slot_count];
+    Tag lobes[FrameContext::lobe_slot_count];
+    Tag gbuffers[FrameContext::gbuffer_slot_count];
+};
+
+bool in_range(std::uint32_t slot, std::uint32_t count) { return slot < count; }
+
+// Runs `frames` frames through ctx on simulated memory, with the spatial pass and the spatial
+// lobe choice drawn per frame from `rng` (so toggles mid-sequence are covered), and checks every
+// read against the data flow. Returns the number of failed checks (each also a Catch CHECK).
+int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_toggles)
+{
+    Memory mem;
+    int failures = 0;
+    auto expect = [&](bool ok, const char* what, std::int64_t f) {
+        if (!ok)
+        {
+            ++failures;
+            FAIL_CHECK(what << " (frame " << f << ")");
+        }
+    };
+    Tag last_final;           // the final reservoir of the previous frame
+    Tag last_temporal_lobes;  // the lobes the previous frame's temporal pass wrote
+    Tag last_gbuffer;         // the previous frame's G-buffer
+    bool had_frame = false;
+    for (std::int64_t f = 0; f < frames; ++f)
+    {
+        if (random_toggles)
+        {
+            ctx.set_spatial_enabled(rng() % 3u != 0u);
+            ctx.set_spatial_lobes(rng() % 2u ? SpatialLobes::previous_frame : SpatialLobes::current_frame);
+        }
+        // The engine rasterizes this frame's G-buffer into the current slot.
+        const PassSlots t = ctx.slots(Pass::temporal);
+        const PassSlots s = ctx.slots(Pass::spatial);
+        expect(in_range(t.gbuffer_current, FrameContext::gbuffer_slot_count), "G-buffer slot in range", f);
+        mem.gbuffers[t.gbuffer_current] = Tag{f, kGbuffer};
+
+        // Temporal pass.
+        expect(in_range(t.reservoir_read, 2) && in_range(t.reservoir_write, 2) && in_range(t.lobe_read, 2) &&
+                   in_range(t.lobe_write, 2) && in_range(t.gbuffer_previous, 2),
+               "temporal slots in range", f);
+        expect(t.reservoir_read != t.reservoir_write, "temporal pass reads the reservoir slot it writes", f);
+        expect(t.lobe_read != t.lobe_write, "temporal pass reads the lobe slot it writes", f);
+        expect(t.gbuffer_previous != t.gbuffer_current, "previous and current G-buffer are one slot", f);
+        expect(t.history_valid == had_frame, "history_valid is false exactly on the first frame", f);
+        if (had_frame)
+        {
+            expect(mem.reservoirs[t.reservoir_read] == last_final, "temporal history is not last frame's final output", f);
+            expect(mem.lobes[t.lobe_read] == last_temporal_lobes, "temporal history lobes are not last frame's", f);
+            expect(mem.gbuffers[t.gbuffer_previous] == last_gbuffer, "previous G-buffer is not last frame's", f);
+        }
+        mem.reservoirs[t.reservoir_write] = Tag{f, kTemporal};
+        mem.lobes[t.lobe_write] = Tag{f, kTemporal};
+        Tag final_tag = Tag{f, kTemporal};
+
+        // Spatial pass.
+        if (ctx.spatial_enabled())
+        {
+            expect(in_range(s.reservoir_read, 2) && in_range(s.reservoir_write, 2) && in_range(s.lobe_read, 2),
+                   "spatial slots in range", f);
+            expect(s.lobe_write == PassSlots::no_slot && s.gbuffer_previous == PassSlots::no_slot,
+                   "spatial pass writes no lobes and reads no previous G-buffer", f);
+            expect(s.reservoir_read != s.reservoir_write, "spatial pass reads the reservoir slot it writes", f);
+            expect(s.gbuffer_current == t.gbuffer_current, "spatial pass reads another G-buffer", f);
+            expect(mem.reservoirs[s.reservoir_read] == (Tag{f, kTemporal}), "spatial input is not this frame's temporal output",
+                   f);
+            if (ctx.spatial_lobes() == SpatialLobes::current_frame)
+                expect(mem.lobes[s.lobe_read] == (Tag{f, kTemporal}), "spatial lobes are not this frame's", f);
+            else if (had_frame)
+                expect(mem.lobes[s.lobe_read] == last_temporal_lobes, "spatial lobes are not the previous frame's", f);
+            mem.reservoirs[s.reservoir_write] = Tag{f, kSpatial};
+            final_tag = Tag{f, kSpatial};
+        }
+        // Shading reads the final output.
+        expect(in_range(ctx.final_reservoir_slot(), 2), "final slot in range", f);
+        expect(mem.reservoirs[ctx.final_reservoir_slot()] == final_tag, "final slot is not this frame's last output", f);
+
+        last_final = final_tag;
+        last_temporal_lobes = Tag{f, kTemporal};
+        last_gbuffer = Tag{f, kGbuffer};
+        had_frame = true;
+        ctx.end_frame();
+    }
+    return failures;
+}
+
+}  // namespace
+
+TEST_CASE("host.frame_context: no pass reads what it writes and every read sees the expected writer", "[host]")
+{
+    std::mt19937 rng(0x5eed);
+    SECTION("spatial pass on, this frame's lobes (the default)")
+    {
+        FrameContext ctx(64, 32);
+        CHECK(run_frames(ctx, 12, rng, false) == 0);
+    }
+    SECTION("spatial pass off: the temporal output is final and the history flips")
+    {
+        FrameContext ctx(64, 32);
+        ctx.set_spatial_enabled(false);
+        CHECK(run_frames(ctx, 12, rng, false) == 0);
+    }
+    SECTION("previous frame's lobes in the spatial pass")
+    {
+        FrameContext ctx(64, 32);
+        ctx.set_spatial_lobes(SpatialLobes::previous_frame);
+        CHECK(run_frames(ctx, 12, rng, false) == 0);
+    }
+    SECTION("spatial pass and lobe choice toggled at random between frames")
+    {
+        FrameContext ctx(64, 32);
+        CHECK(run_frames(ctx, 500, rng, true) == 0);
+    }
+}
+
+TEST_CASE("host.frame_context: the slots rotate (they are not all one fixed slot)", "[host]")
+{
+    // A context that always answered slot 0 for reads and 1 for writes would keep the reservoirs
+    // right with the spatial pass on; the lobes and G-buffers must still alternate.
+    FrameContext ctx(8, 8);
+    const PassSlots a = ctx.slots(Pass::temporal);
+    ctx.end_frame();
+    const PassSlots b = ctx.slots(Pass::temporal);
+    CHECK(a.lobe_read == b.lobe_write);
+    CHECK(a.lobe_write == b.lobe_read);
+    CHECK(a.gbuffer_current == b.gbuffer_previous);
+    CHECK(a.reservoir_read == b.reservoir_read);  // spatial on: the final output lands in the history slot
+    ctx.set_spatial_enabled(false);
+    const std::uint32_t final_slot = ctx.final_reservoir_slot();
+    CHECK(final_slot == ctx.slots(Pass::temporal).reservoir_write);
+    ctx.end_frame();
+    CHECK(ctx.slots(Pass::temporal).reservoir_read == final_slot);
+}
+
+TEST_CASE("host.frame_context: frame index, viewport and history validity", "[host]")
+{
+    PdfsimParams base = pdfsim_params_default();
+    base.frame_index = 777u;  // overwritten by the context
+    base.viewport_width = 5u;
+    FrameContext ctx(1920, 1080, base, 41u);
+    CHECK(ctx.frame_index() == 41u);
+    CHECK_FALSE(ctx.history_valid());
+    for (Pass pass : {Pass::temporal, Pass::spatial})
+    {
+        const PdfsimParams p = ctx.params(pass);
+        CHECK(p.frame_index == 41u);
+        CHECK(p.viewport_width == 1920u);
+        CHECK(p.viewport_height == 1080u);
+    }
+    ctx.end_frame();
+    ctx.end_frame();
+    CHECK(ctx.frame_index() == 43u);
+    CHECK(ctx.params(Pass::spatial).frame_index == 43u);
+    CHECK(ctx.history_valid());
+    CHECK(ctx.slots(Pass::temporal).history_valid);
+    ctx.reset_history();
+    CHECK_FALSE(ctx.slots(Pass::temporal).history_valid);
+    CHECK(ctx.frame_index() == 43u);  // a camera cut does not repeat random numbers
+    ctx.end_frame();
+    CHECK(ctx.history_valid());
+    ctx.set_viewport(1280, 720);
+    CHECK_FALSE(ctx.history_valid());
+    CHECK(ctx.params(Pass::temporal).viewport_width == 1280u);
+    CHECK(ctx.params(Pass::temporal).viewport_height == 720u);
+
+    SECTION("the frame index wraps at 2^32 without a gap")
+    {
+        FrameContext w(4, 4, pdfsim_params_default(), 0xffffffffu);
+        w.end_frame();
+        CHECK(w.frame_index() == 0u);
+        CHECK(w.params(Pass::temporal).frame_index == 0u);
+    }
+}
+
+TEST_CASE("host.frame_context: one parameter block per pass", "[host]")
+{
+    PdfsimParams temporal = pdfsim_params_default();
+    temporal.normal_threshold = 0.9f;
+    PdfsimParams spatial = pdfsim_params_default();
+    spatial.heuristic = to_param(Heuristic::similarity);
+    spatial.normalization = to_param(Normalization::pairwise_soft);
+    FrameContext ctx(16, 16);
+    ctx.set_params(Pass::temporal, temporal);
+    ctx.set_params(Pass::spatial, spatial);
+    CHECK(ctx.params(Pass::temporal).normal_threshold == 0.9f);
+    CHECK(ctx.params(Pass::temporal).heuristic == PDFSIM_HEURISTIC_HYBRID);
+    CHECK(ctx.params(Pass::spatial).normal_threshold == 0.5f);
+    CHECK(ctx.params(Pass::spatial).heuristic == PDFSIM_HEURISTIC_SIMILARITY);
+    CHECK(ctx.params(Pass::spatial).normalization == PDFSIM_NORMALIZATION_PAIRWISE_SOFT);
+    ctx.set_params(temporal);
+    CHECK(ctx.params(Pass::spatial).normal_threshold == 0.9f);
+}
+
+TEST_CASE("host.frame_context: validate names the pass and catches a zero viewport", "[host]")
+{
+    CHECK(FrameContext(1920, 1080).validate().empty());
+    const std::string zero = FrameContext(0, 1080).validate();
+    CHECK(zero.find("viewport") != std::string::npos);
+    CHECK(FrameContext(1920, 0).validate().find("viewport") != std::string::npos);
+    FrameContext ctx(32, 32);
+    PdfsimParams bad = pdfsim_params_default();
+    bad.spatial_samples = 99u;
+    ctx.set_params(Pass::spatial, bad);
+    const std::string e = ctx.validate();
+    CHECK(e.rfind("spatial pass: ", 0) == 0);
+    CHECK(e.find("spatial_samples") != std::string::npos);
+}
+
+TEST_CASE("host.frame_context: buffer sizes", "[host]")
+{
+    // Hand counts: a packed reservoir is 4 x 32-bit words (reservoir.h); two reservoir slots and two
+    // lobe slots per pixel.
+    const std::size_t lobe = sizeof(PdfsimPackedLobeState);
+    CHECK(sizeof(PdfsimPackedReservoir) == 16u);
+    CHECK(FrameContext::bytes_per_pixel() == 2u * 16u + 2u * lobe);
+    FrameContext ctx(1920, 1080);
+    CHECK(ctx.pixel_count() == 2073600u);
+    CHECK(ctx.reservoir_slot_bytes() == 33177600u);  // 1920 * 1080 * 16
+    CHECK(ctx.lobe_slot_bytes() == 2073600u * lobe);
+    CHECK(ctx.total_bytes() == 66355200u + 2u * 2073600u * lobe);
+    CHECK(ctx.total_bytes() == ctx.pixel_count() * FrameContext::bytes_per_pixel());
+    std::printf("[host] pdfsim GPU state at 1920x1080: %zu bytes (%.1f MiB), %zu bytes per pixel\n", ctx.total_bytes(),
+                double(ctx.total_bytes()) / 1048576.0, FrameContext::bytes_per_pixel());
+    SECTION("no 32-bit overflow: 65536 x 65536 (past any Vulkan maxImageDimension2D) has 2^32 pixels")
+    {
+        FrameContext big(65536u, 65536u);
+        CHECK(big.pixel_count() == (std::size_t(1) << 32));
+        CHECK(big.reservoir_slot_bytes() == (std::size_t(1) << 36));
+        CHECK(big.total_bytes() == (std::size_t(1) << 32) * FrameContext::bytes_per_pixel());
+    }
+}
+
+TEST_CASE("host.frame_context: dispatch group counts round up", "[host]")
+{
+    FrameContext ctx(1920, 1080);
+    CHECK(ctx.group_count_x(8) == 240u);
+    CHECK(ctx.group_count_y(8) == 135u);
+    CHECK(ctx.group_count_y(16) == 68u);  // 1080 / 16 = 67.5
+    CHECK(ctx.group_count_x(0) == 1920u);
+    FrameContext odd(1921, 1);
+    CHECK(odd.group_count_x(8) == 241u);
+    CHECK(odd.group_count_y(8) == 1u);
+    FrameContext huge(0xffffffffu, 0u);
+    CHECK(huge.group_count_x(2) == 0x80000000u);
+    CHECK(huge.group_count_y(8) == 0u);
+}
