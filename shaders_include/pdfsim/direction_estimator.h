@@ -5,7 +5,7 @@
 // weights [talk: "weighted importance sampling / ratio estimator"]:
 //     v = sum_t w_t d_t / sum_t w_t,   w_t = p^(y_t) W_t  (the sample's resampling weight)
 // A sample whose visibility test failed has w_t = 0: it adds nothing to the direction sum and
-// nothing to the weight sum. The toy model of paper-notes.md section 8 found this detail
+// nothing to the weight sum. The design model (docs/sources.md) found this detail
 // decisive: adding a zero vector with a nonzero weight makes shadowed lobes near-uniform, and
 // the light leak and darkening come back. A pixel that has seen no visible sample keeps v = 0,
 // the uniform lobe. The state stays per pixel over time (merging lobes spatially blurred them,
@@ -90,7 +90,7 @@ PDFSIM_FUNC void pdfsim_lobe_state_update(PDFSIM_INOUT(PdfsimLobeState) s, pdfsi
 
 // Moving-light reduction factor exp(lambda (dot(d_before, d_now) - 1)) for the direction to the
 // reused light sample as seen last frame and now [talk, slide "Reduction of Delay for Moving
-// Lights"; lambda = 1000 second-hand]. 1 for a static light; lambda <= 0 or NaN gives 1.
+// Lights"; lambda = 1000 2nd-hand, docs/sources.md]. 1 for a static light; lambda <= 0 or NaN gives 1.
 // The dot is formed as 1 - |a - b|^2 / 2 so tiny motions are not lost to rounding.
 PDFSIM_FUNC pdfsim_float pdfsim_moving_light_factor(pdfsim_float3 dir_before, pdfsim_float3 dir_now, pdfsim_float lambda)
 {

@@ -2,7 +2,7 @@
 //
 // The spatial pass multiplies a neighbour's confidence M by the weight (in the selection and
 // in the normalization; hard pairwise MIS thresholds it instead), so 1 keeps the neighbour, 0
-// rejects it, and values between blend [paper-notes.md s.3, second-hand reading of the paper]. The previous heuristics look at
+// rejects it, and values between blend [2nd-hand, docs/sources.md]. The previous heuristics look at
 // geometry and material only; the PDF similarity compares the lobes of the normalized target
 // pdfs, which see visibility and the BSDF [Tokuyoshi 2023].
 #ifndef PDFSIM_HEURISTICS_H

@@ -42,13 +42,14 @@ PDFSIM_CONST pdfsim_uint PDFSIM_MAX_INITIAL_CANDIDATES = 64u;
 PDFSIM_CONST pdfsim_uint PDFSIM_MAX_SPATIAL_SAMPLES = 16u;
 
 // Every tunable of the method. Units, defaults and sources are in docs/api.md and in the
-// comments; pdfsim_params_default() returns the defaults.
+// comments (the bracketed source tags, [RTXDI], [2nd-hand], [design model] ..., are explained
+// in docs/sources.md); pdfsim_params_default() returns the defaults.
 struct PdfsimParams
 {
     pdfsim_uint heuristic;          // PDFSIM_HEURISTIC_*; default HYBRID
     pdfsim_uint normalization;      // PDFSIM_NORMALIZATION_*; default INV_M (the talk's setting)
-    pdfsim_uint acceptance;         // PDFSIM_ACCEPTANCE_*; default SOFT (notes s.8: hard was noisier)
-    pdfsim_uint hybrid_count;       // PDFSIM_HYBRID_COUNT_*; default LOBE (notes s.8)
+    pdfsim_uint acceptance;         // PDFSIM_ACCEPTANCE_*; default SOFT ([design model]: hard was noisier)
+    pdfsim_uint hybrid_count;       // PDFSIM_HYBRID_COUNT_*; default LOBE ([design model]; docs/math.md s.8)
 
     pdfsim_float normal_threshold;  // cosine; accept when dot(n_a, n_b) >= it; 0.5 [RTXDI 3.0, Falcor]
     pdfsim_float depth_threshold;   // relative; accept when |d_a - d_b| <= it * max(d_a, d_b); 0.1 [RTXDI];
@@ -59,9 +60,9 @@ struct PdfsimParams
     pdfsim_float lin_min_roughness; // linear roughness both surfaces must exceed; 0.2 [ReSTIR PT]
     pdfsim_float lin_min_distance;  // scene units; shortest connection to the light sample; 0.1 [ReSTIR PT]
     pdfsim_float vmf_alpha;         // sharpness of the smoothing lobe; 100 [2nd-hand]; <= 0 turns smoothing off
-    pdfsim_float vmf_beta;          // exponent on the similarity; 30 [model, notes s.8; 2nd-hand says 10]
+    pdfsim_float vmf_beta;          // exponent on the similarity; 30 [design model; 2nd-hand says 10]
 
-    pdfsim_float hard_threshold;    // S^beta threshold in HARD mode; 0.5 [notes s.8]
+    pdfsim_float hard_threshold;    // S^beta threshold in HARD mode; 0.5 [design model]
     pdfsim_uint large_sharpness_approx;  // 1: spherical-Gaussian form of S [Iwasaki 2012]; default 0 (exact, docs/math.md s.4)
     pdfsim_float hybrid_count_scale;  // N0 in c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), in frames (LOBE) or
                                       // candidates (RESERVOIR); 20 [talk, 2nd-hand, stated for M; not re-tuned
@@ -73,7 +74,7 @@ struct PdfsimParams
     pdfsim_uint initial_candidates; // RIS candidates per pixel, 1..PDFSIM_MAX_INITIAL_CANDIDATES; 32 [chosen here;
                                     // Bitterli 2020 used 32]
     pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4 [the talk's 5 rpp
-                                    // mode: 4 neighbours + own sample, paper-notes s.5b]
+                                    // mode: 4 neighbours + own sample, docs/sources.md]
 
     pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30]
     pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020]

@@ -88,8 +88,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_eval(PdfsimVmf lobe, pdfsim_float3 w)
 // Banerjee et al. (2005) sharpness from the mean resultant length r = |E[w]|:
 // k = (3 r - r^3) / (1 - r^2) = r (3 - r^2) / ((1 - r) (1 + r)). r is clamped into [0, 1];
 // r -> 1 gives PDFSIM_VMF_MAX_SHARPNESS instead of a division by zero. Over-estimates the
-// maximum-likelihood k (coth k - 1/k = r) by at most 4.94 % (near r = 0.80; 4.3 % at r = 0.7,
-// the figure paper-notes quotes) and never under-estimates it (tests/vmf).
+// maximum-likelihood k (coth k - 1/k = r) by at most 4.94 % (near r = 0.80; 4.3 % at r = 0.7)
+// and never under-estimates it (tests/vmf).
 PDFSIM_FUNC pdfsim_float pdfsim_vmf_sharpness_from_mean_length(pdfsim_float r)
 {
     r = pdfsim_clamp_finite(r, 0.0f, 1.0f);

@@ -103,7 +103,7 @@ inline double vmf_mean_length(double k)
     return 1.0 / std::tanh(k) - 1.0 / k;
 }
 
-// Banerjee et al. 2005 fit k(r) = (3 r - r^3) / (1 - r^2) (paper-notes.md s.3).
+// Banerjee et al. 2005 fit k(r) = (3 r - r^3) / (1 - r^2) (docs/math.md s.2).
 inline double banerjee_k(double r) { return r * (3.0 - r * r) / ((1.0 - r) * (1.0 + r)); }
 
 // Inverse of banerjee_k by bisection in double (k(r) increases strictly on [0, 1)).
@@ -119,14 +119,14 @@ inline double banerjee_r(double k)
     return 0.5 * (lo + hi);
 }
 
-// A(k) = k / (1 - e^{-2k}), A(0) = 1/2 (paper-notes.md s.3), double precision.
+// A(k) = k / (1 - e^{-2k}), A(0) = 1/2 (docs/math.md s.1), double precision.
 inline double vmf_a(double k)
 {
     if (k < 1e-12) return 0.5 + 0.5 * k;
     return k / (-std::expm1(-2.0 * k));
 }
 
-// Normalized similarity of two vMF lobes in double (paper-notes.md s.3):
+// Normalized similarity of two vMF lobes in double (docs/math.md s.4):
 // S = sqrt(A(2 k1) A(2 k2)) / A(kd) * exp(kd - k1 - k2), kd = |k1 mu1 + k2 mu2|, with the
 // exponent written as -2 k1 k2 (1 - cos) / (kd + k1 + k2) (same value, no cancellation).
 inline double similarity(D3 mu1, double k1, D3 mu2, double k2)
@@ -140,7 +140,7 @@ inline double similarity(D3 mu1, double k1, D3 mu2, double k2)
     return std::sqrt(vmf_a(2.0 * k1) * vmf_a(2.0 * k2)) / vmf_a(kd) * std::exp(expo);
 }
 
-// Smoothing k' = alpha k / (alpha + k) (paper-notes.md s.3).
+// Smoothing k' = alpha k / (alpha + k) (docs/math.md s.5).
 inline double smooth_k(double k, double alpha) { return alpha > 0.0 ? alpha * k / (alpha + k) : k; }
 
 // Regularized upper incomplete gamma Q(a, x) (Numerical Recipes: series for x < a + 1,

@@ -228,7 +228,7 @@ TEST_CASE("core.estimator: with cap 20 it is the documented moving average", "[c
 
 TEST_CASE("core.estimator: occluded samples change neither mean nor weight sum, only the count", "[core][estimator]")
 {
-    // Contract (direction_estimator.h, paper-notes.md s.8): weight 0 adds nothing to the
+    // Contract (direction_estimator.h; the design model in docs/sources.md): weight 0 adds nothing to the
     // direction sum and nothing to the weight sum; count' = count + 1. The cap still shortens
     // a history longer than cap frames (weight scaled by cap / count), occluded or not.
     coretest::Rng rng(0x0cc1u);
@@ -326,7 +326,7 @@ TEST_CASE("core.estimator: moving-light factor exp(lambda (dot - 1)) and reduce"
     CHECK(pdfsim_moving_light_factor(a, b, 0.0f) == 1.0f);
     CHECK(pdfsim_moving_light_factor(a, b, -5.0f) == 1.0f);
     CHECK(pdfsim_moving_light_factor(a, b, kNaN) == 1.0f);
-    // Small and large angles at the second-hand lambda 1000: 0.1 deg -> exp(-1000 * 1.523e-6)
+    // Small and large angles at the default lambda 1000 (2nd-hand, docs/sources.md): 0.1 deg -> exp(-1000 * 1.523e-6)
     // = 0.99848; 5 deg -> exp(-3.805) = 0.0222; 90 deg -> e^-1000 = 0 (float underflow).
     const double r01 = 0.1 * coretest::kPi / 180.0, r5 = 5.0 * coretest::kPi / 180.0;
     glm::vec3 z(0, 0, 1);

@@ -1,7 +1,7 @@
 // tests/core/test_heuristics.cpp - heuristics.h: geometric, material and Lin gating, the PDF
 // similarity (soft and hard), the hybrid blend and the pdfsim_acceptance dispatcher.
 //
-// Expected values: the formulas of paper-notes.md s.2, s.3 and s.5 recomputed in double
+// Expected values: the formulas of docs/math.md s.2, s.4, s.5 and s.8 recomputed in double
 // (coretest::similarity, the Banerjee fit, smoothing k' = alpha k / (alpha + k), S^beta),
 // boundary inputs whose float arithmetic is exact (argued at each test), and the talk's case.
 #include <catch2/catch.hpp>
@@ -65,7 +65,7 @@ PdfsimLobeState estimate(const std::vector<LightSample>& lights, double k, int f
     return s;
 }
 
-// The similarity acceptance in double (paper-notes.md s.3): fit k = (3r - r^3)/(1 - r^2) from
+// The similarity acceptance in double (docs/math.md s.2, s.4, s.5): fit k = (3r - r^3)/(1 - r^2) from
 // the state's mean, smooth with alpha, S = normalized product integral, weight S^beta.
 double ref_similarity(const PdfsimLobeState& a, const PdfsimLobeState& b, double alpha)
 {
@@ -151,7 +151,7 @@ TEST_CASE("core.heuristics: the talk's case and related configurations (table)",
 
 TEST_CASE("core.heuristics: identical pixels are accepted by every heuristic", "[core][heuristics]")
 {
-    // Expected: weight 1 within 1e-6 (S = 1 exactly for identical lobes, paper-notes.md s.3;
+    // Expected: weight 1 within 1e-6 (S = 1 exactly for identical lobes, docs/math.md s.4;
     // identical geometry and material pass every threshold; rough surfaces and a long
     // connection pass the Lin gating).
     coretest::Rng rng(0x1de7u);
@@ -199,7 +199,7 @@ TEST_CASE("core.heuristics: identical pixels are accepted by every heuristic", "
     INFO("worst case: " << worst_case);
     CHECK(worst <= 1e-6);
     // The smallest cases of the same property: two uniform lobes (S = 1 by definition,
-    // paper-notes.md s.3), and a lobe against itself.
+    // docs/math.md s.4), and a lobe against itself.
     const PdfsimParams p = pdfsim_params_default();
     CHECK(double(pdfsim_vmf_similarity(pdfsim_vmf_uniform(), pdfsim_vmf_uniform())) == 1.0);
     CHECK(double(pdfsim_accept_similarity(pdfsim_vmf_uniform(), pdfsim_vmf_uniform(), p)) >= 1.0 - 1e-6);
@@ -213,7 +213,7 @@ TEST_CASE("core.heuristics: identical pixels are accepted by every heuristic", "
 
 TEST_CASE("core.heuristics: hybrid blend by accumulated count", "[core][heuristics]")
 {
-    // c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), N0 = 20 (paper-notes.md s.5):
+    // c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), N0 = 20 (docs/math.md s.8):
     // n = 1 -> c = 0 (previous heuristic only), n >= 21 -> c = 1 (similarity only), n = 11 -> 1/2.
     CHECK(pdfsim_hybrid_factor(1.0f, 1.0f, 20.0f) == 0.0f);
     CHECK(pdfsim_hybrid_factor(1.0f, 30.0f, 20.0f) == 0.0f);
@@ -432,7 +432,7 @@ TEST_CASE("core.heuristics: soft and hard similarity acceptance", "[core][heuris
         CHECK(pdfsim_accept_similarity(a, b, p) == 0.0f);
         p.hard_threshold = 0.5f;
     }
-    // The spherical-Gaussian option against its own formula in double (paper-notes.md s.3):
+    // The spherical-Gaussian option against its own formula in double (docs/math.md s.4):
     // S ~ 2 sqrt(k1 k2) / (k1 + k2) exp(k1 k2 / (k1 + k2) (cos - 1)) on the smoothed sharpness.
     p.acceptance = PDFSIM_ACCEPTANCE_SOFT;
     p.large_sharpness_approx = 1u;

@@ -178,7 +178,7 @@ TEST_CASE("vmf: pdfsim_vmf_mean_cosine matches coth k - 1/k in long double", "[v
 
 TEST_CASE("vmf: similarity limits for uniform pairs and uniform vs sharp and identical lobes", "[vmf]")
 {
-    // Closed forms [paper-notes s.3, derived from S = sqrt(C(2ka) C(2kb)) / C(kd)]:
+    // Closed forms [docs/math.md s.4, derived from S = sqrt(C(2ka) C(2kb)) / C(kd)]:
     // two uniform lobes -> 1; uniform vs k -> sqrt(tanh(k) / k); identical lobes -> 1.
     const std::vector<vmf_ref::V3> axes = base_axes();
     std::vector<float> ks = sweep_sharpness();

@@ -4,7 +4,7 @@
 //
 // References, all computed here: the ML sharpness solves coth k - 1/k = r (bisection in
 // double); Banerjee et al. 2005: k = (3r - r^3) / (1 - r^2); smoothing k' = alpha k / (alpha + k)
-// [paper-notes s.3]; the similarity S = sqrt(C(2ka) C(2kb)) / C(kd) through
+// [docs/math.md s.5]; the similarity S = sqrt(C(2ka) C(2kb)) / C(kd) through
 // vmf_ref::log_similarity (long double); acceptance S^beta with std::pow in double.
 #include <catch2/catch.hpp>
 
@@ -60,7 +60,7 @@ ld log_similarity_equal(ld k, ld theta)
 
 TEST_CASE("vmf: Banerjee sharpness against the exact maximum-likelihood sharpness", "[vmf][fit]")
 {
-    // Reference: ml_sharpness (bisection, double). paper-notes s.3 says "over-estimates the ML
+    // Reference: ml_sharpness (bisection, double). An earlier statement was "over-estimates the ML
     // k by at most about 4.3 % (near r = 0.7)". Measured on 20000 r in (0, 1): the overestimate
     // is 4.4 % at r = 0.7 but peaks at 4.94 % near r = 0.80 (vmf.h's contract now says so);
     // asserted is what holds: k_code / k_ml - 1 in [0, 0.05] wherever
