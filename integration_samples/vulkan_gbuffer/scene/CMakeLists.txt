@@ -8,7 +8,13 @@ endif()
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
 add_library(vgb_scene STATIC
-    scene.cpp)
+    animation.cpp
+    bvh.cpp
+    export.cpp
+    scene.cpp
+    scene_json.cpp
+    tessellate.cpp
+    vpl.cpp)
 target_include_directories(vgb_scene PUBLIC
     "${CMAKE_CURRENT_SOURCE_DIR}"
     "${CMAKE_CURRENT_SOURCE_DIR}/../shaders")
