@@ -6,10 +6,13 @@
 // the GPU resources; this class only says which of them to bind. docs/integration.md walks
 // through one frame with it.
 //
-// The frame has two compute passes (docs/integration.md):
-//   Pass::temporal  pdfsim_initial_sampling + pdfsim_temporal_resampling, one dispatch: reads the
-//                   current and the previous G-buffer, the history reservoirs and history lobe
-//                   states; writes this frame's temporal reservoirs and lobe states.
+// The frame has two compute passes (docs/integration.md), or three with a separate initial pass:
+//   Pass::initial   (only with set_separate_initial_pass(true)) pdfsim_initial_sampling alone:
+//                   reads the current G-buffer; writes the initial slot (a reservoir and the
+//                   estimator sample per pixel) that the temporal pass reads at the same pixel.
+//   Pass::temporal  pdfsim_initial_sampling (unless separate) + pdfsim_temporal_resampling: reads
+//                   the current and the previous G-buffer, the history reservoirs and history
+//                   lobe states; writes this frame's temporal reservoirs and lobe states.
 //   Pass::spatial   pdfsim_spatial_resampling: reads the current G-buffer, the temporal
 //                   reservoirs and a lobe-state slot (through pdfsim_bridge_load_reservoir /
 //                   _load_lobe_state); writes the final reservoirs that shading reads and that
@@ -25,6 +28,7 @@
 //               The spatial pass reads L[1 - l] (this frame's lobes) or L[l] (the previous
 //               frame's, SpatialLobes::previous_frame). l flips at end_frame().
 //   G-buffers   G[g] is this frame's, G[1 - g] the previous frame's; g flips at end_frame().
+//   initial     one slot (I[0]), written and read within the frame.
 // No pass writes a slot it reads, and every slot a pass reads was written by an earlier pass (or
 // an earlier frame); the barrier between two passes is a compute-to-compute
 // shader-write -> shader-read barrier on the slots the earlier one wrote.
@@ -33,7 +37,8 @@
 //   pdfsim::FrameContext ctx(width, height);              // once, and again on resize
 //   if (std::string e = ctx.validate(); !e.empty()) fail(e);
 //   per frame:
-//     const pdfsim::PassSlots t = ctx.slots(pdfsim::Pass::temporal);
+//     const pdfsim::PassSlots t = ctx.slots(pdfsim::Pass::temporal);   // or pick one of
+//     // ctx.binding_set_count pre-built descriptor sets: ctx.binding_set()
 //     bind reservoirs[t.reservoir_read], reservoirs[t.reservoir_write], lobes[t.lobe_read],
 //          lobes[t.lobe_write], gbuffer[t.gbuffer_current], gbuffer[t.gbuffer_previous];
 //     push ctx.params(pdfsim::Pass::temporal) (+ t.history_valid); vkCmdDispatch(ctx.group_count_x(8), ctx.group_count_y(8), 1);
@@ -91,8 +96,9 @@ constexpr pdfsim_uint to_param(E e)
 // The passes of one frame, in the order they run.
 enum class Pass : std::uint32_t
 {
-    temporal = 0,  // pdfsim_initial_sampling + pdfsim_temporal_resampling
+    temporal = 0,  // pdfsim_initial_sampling (unless separate) + pdfsim_temporal_resampling
     spatial = 1,   // pdfsim_spatial_resampling
+    initial = 2,   // pdfsim_initial_sampling alone, before the temporal pass (set_separate_initial_pass)
 };
 
 // Which lobe-state slot the spatial pass compares (docs/api.md, "One frame"): this frame's (the
@@ -114,6 +120,8 @@ struct PassSlots
     std::uint32_t lobe_write = no_slot;       // temporal only
     std::uint32_t gbuffer_current = no_slot;  // this frame's G-buffer
     std::uint32_t gbuffer_previous = no_slot; // last frame's G-buffer (temporal only)
+    std::uint32_t initial_read = no_slot;     // temporal, with a separate initial pass: the initial slot
+    std::uint32_t initial_write = no_slot;    // initial pass: the initial slot
     bool history_valid = false;               // temporal: false on the first frame and after reset_history()
 };
 
@@ -123,6 +131,13 @@ public:
     static constexpr std::uint32_t reservoir_slot_count = 2;
     static constexpr std::uint32_t lobe_slot_count = 2;
     static constexpr std::uint32_t gbuffer_slot_count = 2;
+    static constexpr std::uint32_t initial_slot_count = 1;  // used only with a separate initial pass
+    // The estimator sample as a separate initial pass hands it on: PdfsimInitialResult's
+    // estimator_dir (3 floats) and estimator_weight (1 float), e.g. one float4 per pixel.
+    static constexpr std::size_t estimator_sample_bytes = 4u * sizeof(float);
+    // Every frame's slots are those of one of 4 patterns (history reservoir slot x lobe/G-buffer
+    // parity): an engine may build 4 descriptor sets once and bind binding_set() each frame.
+    static constexpr std::uint32_t binding_set_count = 4;
 
     // A context for a width x height viewport whose passes start from `params` (the viewport and
     // frame index fields are overwritten by the context). first_frame_index seeds the first
@@ -145,12 +160,11 @@ public:
     std::uint32_t width() const { return m_width; }
     std::uint32_t height() const { return m_height; }
 
-    // The same block for both passes, or one pass's own block (e.g. other thresholds for the
+    // The same block for every pass, or one pass's own block (e.g. other thresholds for the
     // temporal pass's disocclusion test than for the spatial neighbours).
     void set_params(const PdfsimParams& params)
     {
-        m_params[0] = params;
-        m_params[1] = params;
+        for (PdfsimParams& p : m_params) p = params;
     }
     void set_params(Pass pass, const PdfsimParams& params) { m_params[index(pass)] = params; }
 
@@ -165,14 +179,16 @@ public:
         return p;
     }
 
-    // Empty when both passes' blocks (as params() returns them) pass validate_params, else the
+    // Empty when every pass's block (as params() returns it) passes validate_params, else the
     // first message, prefixed with the pass.
     std::string validate() const
     {
-        for (Pass pass : {Pass::temporal, Pass::spatial})
+        static const char* const names[] = {"temporal pass: ", "spatial pass: ", "initial pass: "};
+        for (Pass pass : {Pass::initial, Pass::temporal, Pass::spatial})
         {
+            if (pass == Pass::initial && !m_separate_initial) continue;
             std::string e = validate_params(params(pass));
-            if (!e.empty()) return std::string(pass == Pass::temporal ? "temporal pass: " : "spatial pass: ") + e;
+            if (!e.empty()) return names[index(pass)] + e;
         }
         return std::string();
     }
@@ -182,6 +198,11 @@ public:
     bool spatial_enabled() const { return m_spatial_enabled; }
     void set_spatial_lobes(SpatialLobes which) { m_spatial_lobes = which; }
     SpatialLobes spatial_lobes() const { return m_spatial_lobes; }
+    // On: initial sampling runs as its own pass (Pass::initial) and hands its result to the
+    // temporal pass through the initial slot (initial_slot_bytes() more memory). Off (default):
+    // the temporal pass calls pdfsim_initial_sampling itself. Set these before a frame's first pass.
+    void set_separate_initial_pass(bool separate) { m_separate_initial = separate; }
+    bool separate_initial_pass() const { return m_separate_initial; }
 
     std::uint32_t frame_index() const { return m_frame_index; }
     // True when the previous frame's reservoirs, lobes and G-buffer exist (not on the first frame,
@@ -192,15 +213,26 @@ public:
     void reset_history() { m_history_valid = false; }
 
     // The slots `pass` binds this frame. The spatial pass's slots are those of an enabled
-    // spatial pass even when set_spatial_enabled(false) (the engine then skips its dispatch).
+    // spatial pass even when set_spatial_enabled(false) (the engine then skips its dispatch); the
+    // initial pass's are all no_slot unless set_separate_initial_pass(true).
     PassSlots slots(Pass pass) const
     {
         PassSlots s;
         const std::uint32_t h = m_history_reservoir, t = 1u - m_history_reservoir;
         const std::uint32_t lh = m_history_lobe, lc = 1u - m_history_lobe;
+        if (pass == Pass::initial)
+        {
+            if (m_separate_initial)
+            {
+                s.gbuffer_current = m_current_gbuffer;
+                s.initial_write = 0u;
+            }
+            return s;
+        }
         s.gbuffer_current = m_current_gbuffer;
         if (pass == Pass::temporal)
         {
+            if (m_separate_initial) s.initial_read = 0u;
             s.reservoir_read = h;
             s.reservoir_write = t;
             s.lobe_read = lh;
@@ -223,6 +255,11 @@ public:
         return m_spatial_enabled ? m_history_reservoir : 1u - m_history_reservoir;
     }
 
+    // Which of the binding_set_count slot patterns this frame uses: frames with the same value
+    // (and the same set_spatial_enabled / set_spatial_lobes / set_separate_initial_pass choices)
+    // have the same slots in every pass.
+    std::uint32_t binding_set() const { return 2u * m_history_reservoir + m_history_lobe; }
+
     // Ends the frame: the frame index advances, the lobe and G-buffer slots flip, the reservoir
     // history slot flips when the spatial pass was off, and the history becomes valid.
     void end_frame()
@@ -242,18 +279,25 @@ public:
     std::size_t pixel_count() const { return std::size_t(m_width) * m_height; }
     std::size_t reservoir_slot_bytes() const { return reservoir_buffer_bytes(m_width, m_height); }
     std::size_t lobe_slot_bytes() const { return lobe_buffer_bytes(m_width, m_height); }
-    static constexpr std::size_t bytes_per_pixel()
+    // The initial slot: one reservoir and one estimator sample per pixel (0 unless separate).
+    std::size_t initial_slot_bytes() const
     {
-        return reservoir_slot_count * sizeof(PdfsimPackedReservoir) + lobe_slot_count * sizeof(PdfsimPackedLobeState);
+        return m_separate_initial ? pixel_count() * (sizeof(PdfsimPackedReservoir) + estimator_sample_bytes) : 0u;
     }
-    // Everything pdfsim keeps on the GPU for this viewport: both reservoir and both lobe slots.
+    std::size_t bytes_per_pixel() const
+    {
+        return reservoir_slot_count * sizeof(PdfsimPackedReservoir) + lobe_slot_count * sizeof(PdfsimPackedLobeState) +
+               (m_separate_initial ? sizeof(PdfsimPackedReservoir) + estimator_sample_bytes : 0u);
+    }
+    // Everything pdfsim keeps on the GPU for this viewport: both reservoir and both lobe slots,
+    // and the initial slot when initial sampling is a separate pass.
     std::size_t total_bytes() const
     {
-        return reservoir_slot_count * reservoir_slot_bytes() + lobe_slot_count * lobe_slot_bytes();
+        return reservoir_slot_count * reservoir_slot_bytes() + lobe_slot_count * lobe_slot_bytes() + initial_slot_bytes();
     }
 
 private:
-    static std::size_t index(Pass pass) { return pass == Pass::spatial ? 1u : 0u; }
+    static std::size_t index(Pass pass) { return pass == Pass::spatial ? 1u : pass == Pass::initial ? 2u : 0u; }
     static std::uint32_t groups(std::uint32_t n, std::uint32_t local)
     {
         const std::uint64_t l = local ? local : 1u;
@@ -263,8 +307,10 @@ private:
     std::uint32_t m_width = 0;
     std::uint32_t m_height = 0;
     std::uint32_t m_frame_index = 0;
-    PdfsimParams m_params[2] = {pdfsim_params_default(), pdfsim_params_default()};  // [Pass::temporal, Pass::spatial]
+    PdfsimParams m_params[3] = {pdfsim_params_default(), pdfsim_params_default(),
+                                pdfsim_params_default()};  // [temporal, spatial, initial]
     bool m_spatial_enabled = true;
+    bool m_separate_initial = false;
     SpatialLobes m_spatial_lobes = SpatialLobes::current_frame;
     bool m_history_valid = false;
     std::uint32_t m_history_reservoir = 0;  // h: the reservoir slot that holds the history

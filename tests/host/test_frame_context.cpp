@@ -10,8 +10,11 @@
 #include <pdfsim/frame_context.hpp>
 
 #include <cstdint>
+#include <map>
 #include <random>
 #include <string>
+#include <tuple>
+#include <vector>
 
 using namespace pdfsim;
 
@@ -21,16 +24,17 @@ namespace {
 struct Tag
 {
     std::int64_t frame = -1;
-    int pass = -1;  // 0 temporal, 1 spatial, 2 G-buffer fill
+    int pass = -1;  // 0 temporal, 1 spatial, 2 G-buffer fill, 3 initial
     bool operator==(const Tag& o) const { return frame == o.frame && pass == o.pass; }
 };
-constexpr int kTemporal = 0, kSpatial = 1, kGbuffer = 2;
+constexpr int kTemporal = 0, kSpatial = 1, kGbuffer = 2, kInitial = 3;
 
 struct Memory
 {
     Tag reservoirs[FrameContext::reservoir_slot_count];
     Tag lobes[FrameContext::lobe_slot_count];
     Tag gbuffers[FrameContext::gbuffer_slot_count];
+    Tag initial[FrameContext::initial_slot_count];
 };
 
 bool in_range(std::uint32_t slot, std::uint32_t count) { return slot < count; }
@@ -59,12 +63,32 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
         {
             ctx.set_spatial_enabled(rng() % 3u != 0u);
             ctx.set_spatial_lobes(rng() % 2u ? SpatialLobes::previous_frame : SpatialLobes::current_frame);
+            ctx.set_separate_initial_pass(rng() % 2u != 0u);
         }
         // The engine rasterizes this frame's G-buffer into the current slot.
         const PassSlots t = ctx.slots(Pass::temporal);
         const PassSlots s = ctx.slots(Pass::spatial);
         expect(in_range(t.gbuffer_current, FrameContext::gbuffer_slot_count), "G-buffer slot in range", f);
         mem.gbuffers[t.gbuffer_current] = Tag{f, kGbuffer};
+
+        // Initial pass (separate) or none.
+        const PassSlots i = ctx.slots(Pass::initial);
+        if (ctx.separate_initial_pass())
+        {
+            expect(i.initial_write == 0u && i.gbuffer_current == t.gbuffer_current, "initial pass slots", f);
+            expect(i.reservoir_read == PassSlots::no_slot && i.reservoir_write == PassSlots::no_slot &&
+                       i.lobe_read == PassSlots::no_slot && i.lobe_write == PassSlots::no_slot,
+                   "initial pass touches reservoirs or lobes", f);
+            mem.initial[i.initial_write] = Tag{f, kInitial};
+            expect(t.initial_read == 0u && mem.initial[t.initial_read] == (Tag{f, kInitial}),
+                   "temporal pass does not read this frame's initial output", f);
+        }
+        else
+        {
+            expect(i.initial_write == PassSlots::no_slot && i.gbuffer_current == PassSlots::no_slot,
+                   "fused initial pass has slots", f);
+            expect(t.initial_read == PassSlots::no_slot, "fused temporal pass reads an initial slot", f);
+        }
 
         // Temporal pass.
         expect(in_range(t.reservoir_read, 2) && in_range(t.reservoir_write, 2) && in_range(t.lobe_read, 2) &&
@@ -137,7 +161,13 @@ TEST_CASE("host.frame_context: no pass reads what it writes and every read sees 
         ctx.set_spatial_lobes(SpatialLobes::previous_frame);
         CHECK(run_frames(ctx, 12, rng, false) == 0);
     }
-    SECTION("spatial pass and lobe choice toggled at random between frames")
+    SECTION("separate initial pass")
+    {
+        FrameContext ctx(64, 32);
+        ctx.set_separate_initial_pass(true);
+        CHECK(run_frames(ctx, 12, rng, false) == 0);
+    }
+    SECTION("spatial pass, lobe choice and initial pass toggled at random between frames")
     {
         FrameContext ctx(64, 32);
         CHECK(run_frames(ctx, 500, rng, true) == 0);
@@ -243,21 +273,29 @@ TEST_CASE("host.frame_context: buffer sizes", "[host]")
     // lobe slots per pixel.
     const std::size_t lobe = sizeof(PdfsimPackedLobeState);
     CHECK(sizeof(PdfsimPackedReservoir) == 16u);
-    CHECK(FrameContext::bytes_per_pixel() == 2u * 16u + 2u * lobe);
     FrameContext ctx(1920, 1080);
+    CHECK(ctx.bytes_per_pixel() == 2u * 16u + 2u * lobe);
     CHECK(ctx.pixel_count() == 2073600u);
     CHECK(ctx.reservoir_slot_bytes() == 33177600u);  // 1920 * 1080 * 16
     CHECK(ctx.lobe_slot_bytes() == 2073600u * lobe);
     CHECK(ctx.total_bytes() == 66355200u + 2u * 2073600u * lobe);
-    CHECK(ctx.total_bytes() == ctx.pixel_count() * FrameContext::bytes_per_pixel());
+    CHECK(ctx.total_bytes() == ctx.pixel_count() * ctx.bytes_per_pixel());
+    CHECK(ctx.initial_slot_bytes() == 0u);
     std::printf("[host] pdfsim GPU state at 1920x1080: %zu bytes (%.1f MiB), %zu bytes per pixel\n", ctx.total_bytes(),
-                double(ctx.total_bytes()) / 1048576.0, FrameContext::bytes_per_pixel());
+                double(ctx.total_bytes()) / 1048576.0, ctx.bytes_per_pixel());
+    // A separate initial pass adds one reservoir (16) and one float4 estimator sample (16).
+    ctx.set_separate_initial_pass(true);
+    CHECK(ctx.initial_slot_bytes() == 2073600u * 32u);
+    CHECK(ctx.bytes_per_pixel() == 2u * 16u + 2u * lobe + 32u);
+    CHECK(ctx.total_bytes() == 66355200u + 2u * 2073600u * lobe + 66355200u);
+    std::printf("[host] with a separate initial pass: %zu bytes (%.1f MiB), %zu bytes per pixel\n", ctx.total_bytes(),
+                double(ctx.total_bytes()) / 1048576.0, ctx.bytes_per_pixel());
     SECTION("no 32-bit overflow: 65536 x 65536 (past any Vulkan maxImageDimension2D) has 2^32 pixels")
     {
         FrameContext big(65536u, 65536u);
         CHECK(big.pixel_count() == (std::size_t(1) << 32));
         CHECK(big.reservoir_slot_bytes() == (std::size_t(1) << 36));
-        CHECK(big.total_bytes() == (std::size_t(1) << 32) * FrameContext::bytes_per_pixel());
+        CHECK(big.total_bytes() == (std::size_t(1) << 32) * big.bytes_per_pixel());
     }
 }
 
@@ -274,4 +312,45 @@ TEST_CASE("host.frame_context: dispatch group counts round up", "[host]")
     FrameContext huge(0xffffffffu, 0u);
     CHECK(huge.group_count_x(2) == 0x80000000u);
     CHECK(huge.group_count_y(8) == 0u);
+}
+
+TEST_CASE("host.frame_context: binding_set() and the pass choices determine every slot", "[host]")
+{
+    // Pre-built descriptor sets are correct only if two frames with the same binding_set() and
+    // the same choices bind the same slots; and the 4 sets must all be reachable.
+    using Key = std::tuple<std::uint32_t, bool, bool, bool>;
+    auto all = [](const FrameContext& c) {
+        std::vector<std::uint32_t> v;
+        for (Pass pass : {Pass::initial, Pass::temporal, Pass::spatial})
+        {
+            const PassSlots s = c.slots(pass);
+            v.insert(v.end(), {s.reservoir_read, s.reservoir_write, s.lobe_read, s.lobe_write, s.gbuffer_current,
+                               s.gbuffer_previous, s.initial_read, s.initial_write});
+        }
+        v.push_back(c.final_reservoir_slot());
+        return v;
+    };
+    std::map<Key, std::vector<std::uint32_t>> seen;
+    bool sets_seen[FrameContext::binding_set_count] = {};
+    std::mt19937 rng(0xb1d);
+    FrameContext ctx(16, 16);
+    int mismatches = 0;
+    for (int f = 0; f < 400; ++f)
+    {
+        ctx.set_spatial_enabled(rng() % 3u != 0u);
+        ctx.set_spatial_lobes(rng() % 2u ? SpatialLobes::previous_frame : SpatialLobes::current_frame);
+        ctx.set_separate_initial_pass(rng() % 2u != 0u);
+        REQUIRE(ctx.binding_set() < FrameContext::binding_set_count);
+        sets_seen[ctx.binding_set()] = true;
+        const Key k{ctx.binding_set(), ctx.spatial_enabled(), ctx.spatial_lobes() == SpatialLobes::previous_frame,
+                    ctx.separate_initial_pass()};
+        auto it = seen.find(k);
+        if (it == seen.end())
+            seen.emplace(k, all(ctx));
+        else
+            mismatches += it->second != all(ctx);
+        ctx.end_frame();
+    }
+    CHECK(mismatches == 0);
+    for (bool b : sets_seen) CHECK(b);
 }
