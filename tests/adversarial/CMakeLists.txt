@@ -4,7 +4,8 @@
 pdfsim_add_catch_test(pdfsim_adversarial_core LABEL cpu SOURCES
     adv_math_packing.cpp
     adv_vmf_estimator.cpp
-    adv_reservoir_heuristics.cpp)
+    adv_reservoir_heuristics.cpp
+    adv_lobe_dispatch.cpp)
 pdfsim_add_catch_test(pdfsim_adversarial_stages LABEL cpu SOURCES
     adv_stages.cpp
     adv_host.cpp)

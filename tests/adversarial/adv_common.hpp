@@ -321,7 +321,8 @@ inline pdfsim_float2 any_vec2(Rng& r)
 inline pdfsim::PdfsimParams garbage_params(Rng& r)
 {
     pdfsim::PdfsimParams p;
-    std::uint32_t w[28];
+    // Sized from the struct, so fields appended to PdfsimParams are filled too.
+    std::uint32_t w[sizeof(pdfsim::PdfsimParams) / 4];
     static_assert(sizeof(w) == sizeof(p), "params size");
     for (auto& x : w) x = r.u32();
     std::memcpy(&p, w, sizeof(p));
@@ -510,7 +511,8 @@ inline std::string hx(const pdfsim::PdfsimSurfaceInfo& s)
 }
 inline std::string hx(const pdfsim::PdfsimParams& p)
 {
-    std::uint32_t w[28];
+    // Sized from the struct, so fields appended to PdfsimParams are filled too.
+    std::uint32_t w[sizeof(pdfsim::PdfsimParams) / 4];
     std::memcpy(w, &p, sizeof(w));
     std::string s = "params{";
     for (int i = 0; i < 28; ++i) s += fmt(i ? ",%08x" : "%08x", w[i]);
