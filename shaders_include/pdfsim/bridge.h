@@ -9,7 +9,12 @@
 // and defines the bodies of every function below, before or after the include. A missing body
 // is an error that names the function: a link error in C++, "No function definition (body)
 // found" in glslang. The engine implements the RTXDI-style split: pdfsim_ for what the SDK
-// owns, pdfsim_bridge_ for what the engine owns. See docs/api.md for a complete example.
+// owns, pdfsim_bridge_ for what the engine owns. Complete bridges, each one portable text that
+// compiles as GLSL and as HLSL: tests/gpu_parity/parity_bridge_bodies.h (an analytic G-buffer and
+// two lights; struct in parity_bridge.h, entry points parity.comp and parity.hlsl) and the Vulkan
+// sample's integration_samples/vulkan_gbuffer/shaders/sample_bridge.h (a rasterized G-buffer,
+// VPLs, BVH shadow rays; buffers in bridge.glsl and bridge.hlsl). docs/integration.md walks
+// through one frame.
 #ifndef PDFSIM_BRIDGE_H
 #define PDFSIM_BRIDGE_H
 #include "heuristics.h"
