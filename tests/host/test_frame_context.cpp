@@ -35,6 +35,17 @@ struct Memory
     Tag lobes[FrameContext::lobe_slot_count];
     Tag gbuffers[FrameContext::gbuffer_slot_count];
     Tag initial[FrameContext::initial_slot_count];
+    // Bounds-checked access: an out-of-range slot counts as a failure and touches a scratch tag.
+    int out_of_range = 0;
+    Tag scratch;
+    template <std::size_t N>
+    Tag& at(Tag (&a)[N], std::uint32_t slot)
+    {
+        if (slot < N) return a[slot];
+        ++out_of_range;
+        scratch = Tag{-2, -2};
+        return scratch;
+    }
 };
 
 bool in_range(std::uint32_t slot, std::uint32_t count) { return slot < count; }
@@ -69,7 +80,7 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
         const PassSlots t = ctx.slots(Pass::temporal);
         const PassSlots s = ctx.slots(Pass::spatial);
         expect(in_range(t.gbuffer_current, FrameContext::gbuffer_slot_count), "G-buffer slot in range", f);
-        mem.gbuffers[t.gbuffer_current] = Tag{f, kGbuffer};
+        mem.at(mem.gbuffers, t.gbuffer_current) = Tag{f, kGbuffer};
 
         // Initial pass (separate) or none.
         const PassSlots i = ctx.slots(Pass::initial);
@@ -79,8 +90,8 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
             expect(i.reservoir_read == PassSlots::no_slot && i.reservoir_write == PassSlots::no_slot &&
                        i.lobe_read == PassSlots::no_slot && i.lobe_write == PassSlots::no_slot,
                    "initial pass touches reservoirs or lobes", f);
-            mem.initial[i.initial_write] = Tag{f, kInitial};
-            expect(t.initial_read == 0u && mem.initial[t.initial_read] == (Tag{f, kInitial}),
+            mem.at(mem.initial, i.initial_write) = Tag{f, kInitial};
+            expect(t.initial_read == 0u && mem.at(mem.initial, t.initial_read) == (Tag{f, kInitial}),
                    "temporal pass does not read this frame's initial output", f);
         }
         else
@@ -100,12 +111,12 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
         expect(t.history_valid == had_frame, "history_valid is false exactly on the first frame", f);
         if (had_frame)
         {
-            expect(mem.reservoirs[t.reservoir_read] == last_final, "temporal history is not last frame's final output", f);
-            expect(mem.lobes[t.lobe_read] == last_temporal_lobes, "temporal history lobes are not last frame's", f);
-            expect(mem.gbuffers[t.gbuffer_previous] == last_gbuffer, "previous G-buffer is not last frame's", f);
+            expect(mem.at(mem.reservoirs, t.reservoir_read) == last_final, "temporal history is not last frame's final output", f);
+            expect(mem.at(mem.lobes, t.lobe_read) == last_temporal_lobes, "temporal history lobes are not last frame's", f);
+            expect(mem.at(mem.gbuffers, t.gbuffer_previous) == last_gbuffer, "previous G-buffer is not last frame's", f);
         }
-        mem.reservoirs[t.reservoir_write] = Tag{f, kTemporal};
-        mem.lobes[t.lobe_write] = Tag{f, kTemporal};
+        mem.at(mem.reservoirs, t.reservoir_write) = Tag{f, kTemporal};
+        mem.at(mem.lobes, t.lobe_write) = Tag{f, kTemporal};
         Tag final_tag = Tag{f, kTemporal};
 
         // Spatial pass.
@@ -117,18 +128,18 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
                    "spatial pass writes no lobes and reads no previous G-buffer", f);
             expect(s.reservoir_read != s.reservoir_write, "spatial pass reads the reservoir slot it writes", f);
             expect(s.gbuffer_current == t.gbuffer_current, "spatial pass reads another G-buffer", f);
-            expect(mem.reservoirs[s.reservoir_read] == (Tag{f, kTemporal}), "spatial input is not this frame's temporal output",
+            expect(mem.at(mem.reservoirs, s.reservoir_read) == (Tag{f, kTemporal}), "spatial input is not this frame's temporal output",
                    f);
             if (ctx.spatial_lobes() == SpatialLobes::current_frame)
-                expect(mem.lobes[s.lobe_read] == (Tag{f, kTemporal}), "spatial lobes are not this frame's", f);
+                expect(mem.at(mem.lobes, s.lobe_read) == (Tag{f, kTemporal}), "spatial lobes are not this frame's", f);
             else if (had_frame)
-                expect(mem.lobes[s.lobe_read] == last_temporal_lobes, "spatial lobes are not the previous frame's", f);
-            mem.reservoirs[s.reservoir_write] = Tag{f, kSpatial};
+                expect(mem.at(mem.lobes, s.lobe_read) == last_temporal_lobes, "spatial lobes are not the previous frame's", f);
+            mem.at(mem.reservoirs, s.reservoir_write) = Tag{f, kSpatial};
             final_tag = Tag{f, kSpatial};
         }
         // Shading reads the final output.
         expect(in_range(ctx.final_reservoir_slot(), 2), "final slot in range", f);
-        expect(mem.reservoirs[ctx.final_reservoir_slot()] == final_tag, "final slot is not this frame's last output", f);
+        expect(mem.at(mem.reservoirs, ctx.final_reservoir_slot()) == final_tag, "final slot is not this frame's last output", f);
 
         last_final = final_tag;
         last_temporal_lobes = Tag{f, kTemporal};
@@ -136,6 +147,7 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
         had_frame = true;
         ctx.end_frame();
     }
+    expect(mem.out_of_range == 0, "a slot index out of range", frames);
     return failures;
 }
 
