@@ -41,7 +41,8 @@
 //     // ctx.binding_set_count pre-built descriptor sets: ctx.binding_set()
 //     bind reservoirs[t.reservoir_read], reservoirs[t.reservoir_write], lobes[t.lobe_read],
 //          lobes[t.lobe_write], gbuffer[t.gbuffer_current], gbuffer[t.gbuffer_previous];
-//     push ctx.params(pdfsim::Pass::temporal) (+ t.history_valid); vkCmdDispatch(ctx.group_count_x(8), ctx.group_count_y(8), 1);
+//     push ctx.params(pdfsim::Pass::temporal) (128 bytes: pass t.history_valid in another buffer);
+//     vkCmdDispatch(cmd, ctx.group_count_x(8), ctx.group_count_y(8), 1);
 //     barrier; same for Pass::spatial; barrier; shade from reservoirs[ctx.final_reservoir_slot()];
 //     ctx.end_frame();
 #ifndef PDFSIM_FRAME_CONTEXT_HPP

@@ -1,4 +1,5 @@
 // Minimal consumer of the installed pdfsim package.
+#include <pdfsim/frame_context.hpp>
 #include <pdfsim/pdfsim.hpp>
 
 #include <cstdio>
@@ -13,5 +14,12 @@ int main() {
     if (!ok) {
         std::printf("error: similarity outside [0, 1]\n");
     }
-    return ok ? 0 : 1;
+    // The host helpers are installed too: a 1080p frame context with the default parameters.
+    const pdfsim::FrameContext ctx(1920, 1080);
+    const std::string invalid = ctx.validate();
+    std::printf("pdfsim::FrameContext at 1920x1080: %zu bytes of GPU state\n", ctx.total_bytes());
+    if (!invalid.empty()) {
+        std::printf("error: %s\n", invalid.c_str());
+    }
+    return ok && invalid.empty() ? 0 : 1;
 }
