@@ -100,9 +100,11 @@ void add_sphere(LocalMesh& m, float r, uint32_t seg)
             // a (theta_i, phi_j), b (theta_i+1, phi_j), c (theta_i+1, phi_j+1), d (theta_i, phi_j+1):
             // phi grows clockwise seen from +y (z = -sin phi), so a, b, c runs counter-clockwise
             // seen from outside.
-            if (i != 0)
-                m.triangles.push_back(glm::uvec3(a, b, c));
+            // In the top row a and d are the north pole, in the bottom row b and c the south pole:
+            // drop the degenerate one.
             if (i + 1 != rings)
+                m.triangles.push_back(glm::uvec3(a, b, c));
+            if (i != 0)
                 m.triangles.push_back(glm::uvec3(a, c, d));
         }
 }

@@ -159,8 +159,11 @@ PDFSIM_FUNC pdfsim_bool scene_bvh_any_hit(pdfsim_float3 o, pdfsim_float3 d, pdfs
 // Applies the whole epsilon scheme above.
 PDFSIM_FUNC pdfsim_bool scene_visible(pdfsim_float3 p, pdfsim_float3 n_geom, pdfsim_uint origin_triangle, pdfsim_float3 q)
 {
-    pdfsim_float3 n = n_geom;
-    if (dot(n, q - p) < 0.0f) n = -n_geom;  // offset to the side the segment leaves to
+    if (!pdfsim_is_finite3(p) || !pdfsim_is_finite3(q)) return false;
+    // A unit normal whatever the input (a zero or NaN normal offsets along the segment instead),
+    // so the float-to-int conversion in scene_offset_coordinate always sees |n| <= 1.
+    pdfsim_float3 n = pdfsim_safe_normalize(n_geom, pdfsim_safe_normalize(q - p, pdfsim_float3(0.0f, 1.0f, 0.0f)));
+    if (dot(n, q - p) < 0.0f) n = -n;  // offset to the side the segment leaves to
     pdfsim_float3 o = scene_offset_ray_origin(p, n);
     pdfsim_float3 d = q - o;
     if (!pdfsim_is_finite3(d)) return false;
