@@ -351,6 +351,67 @@ TEST_CASE("core.heuristics: geometric thresholds at the boundaries", "[core][heu
     }
 }
 
+// Both sides of both geometric tests, through every dispatcher branch that applies the geometric
+// test (GEOMETRIC, MATERIAL, LIN, and HYBRID at blend factor 0), with non-default thresholds
+// (cosine 0.9, depth 5 %) and the defaults: a normal 0.002 rad inside / outside the threshold's
+// cone, tilted either way; a depth 0.02 % inside / outside the relative threshold, nearer (boundary
+// d (1 - t)) and farther (boundary d / (1 - t)), each with the pixels swapped. Boundaries in
+// double. Catches thresholds passed in the wrong order, a depth bound relative to one side only,
+// and a test that is dropped in one branch.
+TEST_CASE("core.heuristics: every geometric branch accepts inside and rejects outside both thresholds", "[core][heuristics]")
+{
+    const float d0 = 5.0f;
+    const PdfsimLobeState lobe = pdfsim_lobe_state_reset();  // count 0: hybrid factor 0 (geometric only)
+    int checked = 0;
+    for (const float nt : {0.9f, 0.5f})
+        for (const float dt : {0.05f, 0.1f})
+        {
+            struct Probe
+            {
+                PdfsimSurfaceInfo s;
+                bool accept;
+                std::string what;
+            };
+            std::vector<Probe> probes;
+            const double cone = std::acos(double(nt));
+            for (double sign : {1.0, -1.0})
+                for (int inside : {1, 0})
+                {
+                    const double a = sign * (cone + (inside ? -0.002 : 0.002));
+                    probes.push_back({surface({float(std::sin(a)), 0.0f, float(std::cos(a))}, d0), inside != 0,
+                                      std::string("normal ") + (inside ? "inside" : "outside") + (sign > 0 ? " (+x)" : " (-x)")});
+                }
+            for (int inside : {1, 0})
+            {
+                const double m = inside ? 1.0 : -1.0;
+                probes.push_back({surface({0, 0, 1}, float(d0 * (1.0 - dt) * (1.0 + 2e-4 * m))), inside != 0,
+                                  std::string("nearer, ") + (inside ? "inside" : "outside")});
+                probes.push_back({surface({0, 0, 1}, float(d0 / (1.0 - dt) * (1.0 - 2e-4 * m))), inside != 0,
+                                  std::string("farther, ") + (inside ? "inside" : "outside")});
+            }
+            for (const Probe& pr : probes)
+                for (std::uint32_t h : {PDFSIM_HEURISTIC_GEOMETRIC, PDFSIM_HEURISTIC_MATERIAL, PDFSIM_HEURISTIC_LIN,
+                                        PDFSIM_HEURISTIC_HYBRID})
+                    for (int swap = 0; swap < 2; ++swap)
+                    {
+                        PdfsimParams p = pdfsim_params_default();
+                        p.heuristic = h;
+                        p.normal_threshold = nt;
+                        p.depth_threshold = dt;
+                        const PdfsimNeighborInfo a = neighbor(surface({0, 0, 1}, d0), lobe, 20.0f, 5.0f);
+                        const PdfsimNeighborInfo b = neighbor(pr.s, lobe, 20.0f, 5.0f);
+                        const float w = swap ? pdfsim_acceptance(b, a, p) : pdfsim_acceptance(a, b, p);
+                        INFO("heuristic " << h << ", thresholds (" << nt << ", " << dt << "), " << pr.what
+                                          << (swap ? ", pixels swapped" : "") << ": weight " << w);
+                        CHECK(w == (pr.accept ? 1.0f : 0.0f));
+                        CHECK(pdfsim_accept_geometric(swap ? b.surface : a.surface, swap ? a.surface : b.surface, nt, dt) ==
+                              (pr.accept ? 1.0f : 0.0f));
+                        ++checked;
+                    }
+        }
+    std::printf("[core.heuristics] geometric branches, both sides of both thresholds: %d probes\n", checked);
+}
+
 TEST_CASE("core.heuristics: material and Lin gating", "[core][heuristics]")
 {
     const glm::vec3 z(0, 0, 1);
