@@ -32,6 +32,7 @@
 #endif
 
 PDFSIM_CONST pdfsim_uint SCENE_BVH_STACK_SIZE = 32u;   // entries; the host's depth limit fits it
+PDFSIM_CONST pdfsim_uint SCENE_BVH_STACK_MASK = 31u;   // SCENE_BVH_STACK_SIZE - 1 (the size is a power of two)
 PDFSIM_CONST pdfsim_uint SCENE_BVH_MAX_DEPTH = 31u;    // levels below the root the host builds at most
 PDFSIM_CONST pdfsim_uint SCENE_BVH_MAX_LEAF = 8u;      // triangles per leaf at most
 PDFSIM_CONST pdfsim_uint SCENE_BVH_MAX_STEPS = 262144u;  // nodes visited per ray at most (2^18)
@@ -119,15 +120,19 @@ PDFSIM_FUNC pdfsim_bool scene_ray_triangle(pdfsim_float3 o, pdfsim_float3 d, pdf
 PDFSIM_FUNC pdfsim_bool scene_bvh_any_hit(pdfsim_float3 o, pdfsim_float3 d, pdfsim_float tmax, pdfsim_uint skip)
 {
     pdfsim_float3 inv_d = pdfsim_float3(scene_safe_reciprocal(d.x), scene_safe_reciprocal(d.y), scene_safe_reciprocal(d.z));
+    // Every stack index is masked with SCENE_BVH_STACK_MASK (a no-op: top stays below the size),
+    // so the compiler sees it in bounds. Without the mask lavapipe (Mesa 22.3.6) lost the store
+    // to stack[0] and every ray cycled to the step bound and came back occluded (found by the
+    // Vulkan sample; tests/sample_vulkan checks shadows there).
     pdfsim_uint stack[SCENE_BVH_STACK_SIZE];
     pdfsim_uint top = 0u;
-    stack[top] = 0u;
+    stack[top & SCENE_BVH_STACK_MASK] = 0u;
     top = top + 1u;
     for (pdfsim_uint visit = 0u; visit < SCENE_BVH_MAX_STEPS; ++visit)
     {
         if (top == 0u) return false;
         top = top - 1u;
-        SceneBvhNode node = scene_load_bvh_node(stack[top]);
+        SceneBvhNode node = scene_load_bvh_node(stack[top & SCENE_BVH_STACK_MASK]);
         pdfsim_float3 lo = pdfsim_float3(node.bounds_min.x, node.bounds_min.y, node.bounds_min.z);
         pdfsim_float3 hi = pdfsim_float3(node.bounds_max.x, node.bounds_max.y, node.bounds_max.z);
         if (!scene_ray_box(o, inv_d, tmax, lo, hi)) continue;
@@ -138,8 +143,8 @@ PDFSIM_FUNC pdfsim_bool scene_bvh_any_hit(pdfsim_float3 o, pdfsim_float3 d, pdfs
             // Interior: push both children; a full stack (only for a BVH deeper than the host
             // builds) reports a hit rather than skip geometry.
             if (top + 2u > SCENE_BVH_STACK_SIZE) return true;
-            stack[top] = first + 1u;
-            stack[top + 1u] = first;
+            stack[top & SCENE_BVH_STACK_MASK] = first + 1u;
+            stack[(top + 1u) & SCENE_BVH_STACK_MASK] = first;
             top = top + 2u;
             continue;
         }
