@@ -11,5 +11,16 @@ endif()
 pdfsim_add_catch_test(pdfsim_sample_scene_tests LABEL cpu
     SOURCES
         sample_scene_support.cpp
+        test_brdf.cpp
         test_bvh.cpp
+        test_lights.cpp
     LIBS vgb_scene)
+
+# The same headers as GLSL and HLSL: built and validated (spirv-val) with the project's HLSL
+# compilers; a header outside the portable subset fails the build.
+set(_vgb_shader_dir "${PROJECT_SOURCE_DIR}/integration_samples/vulkan_gbuffer/shaders")
+pdfsim_add_shader(pdfsim_sample_scene_headers_glsl SOURCE scene_headers.comp LANG GLSL STAGE comp
+    OUTPUT spv/scene_headers_glsl.spv INCLUDE_DIRS "${_vgb_shader_dir}")
+pdfsim_add_shader(pdfsim_sample_scene_headers_hlsl SOURCE scene_headers.hlsl LANG HLSL STAGE comp
+    OUTPUT spv/scene_headers_hlsl.spv INCLUDE_DIRS "${_vgb_shader_dir}"
+    COMPILERS ${PDFSIM_HLSL_COMPILERS} DXC_FLAGS ${PDFSIM_TEST_DXC_FLAGS} SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})

@@ -9,11 +9,13 @@
 //   - Smith masking-shadowing, height-correlated form G2 = 1 / (1 + Lambda(v) + Lambda(l))
 //     (Heitz 2014, "Understanding the Masking-Shadowing Function", eq. 99), GGX Lambda (eq. 86);
 //   - Schlick Fresnel F = F0 + (1 - F0)(1 - v.h)^5 (Schlick 1994);
-//   - F0 = lerp(dielectric f0, base colour, metallic); diffuse = base colour (1 - metallic) / pi;
+//   - F0 = lerp(dielectric f0, base colour, metallic);
+//     diffuse = base colour (1 - metallic) (1 - F(n.l)) (1 - F(n.v)) / pi (what the interface
+//     transmits in and out; symmetric, as in Ashikhmin and Shirley 2000's coupled diffuse term);
 //   - f = diffuse + D G2 F / (4 |n.l| |n.v|), zero when l or v is below the shading normal's
-//     horizon. Like the common real-time model, the diffuse term ignores the specular's Fresnel,
-//     so a white dielectric reflects slightly more than 1 at grazing view (tests/sample_scene
-//     measures the directional albedo by quadrature and states the bound it checks).
+//     horizon. Single scattering: rough metals lose energy (a white metal of roughness 1 reflects
+//     0.31 at normal incidence), and the diffuse weighting is approximate (tests/sample_scene
+//     measures the directional albedo by quadrature and states the bounds it checks).
 #ifndef SCENE_BRDF_H
 #define SCENE_BRDF_H
 
@@ -41,13 +43,15 @@ PDFSIM_FUNC pdfsim_float scene_ggx_alpha(pdfsim_float roughness)
     return r * r;
 }
 
-// GGX normal distribution D(h) for cos_h = n.h (1 / sr, projected: integral of D cos_h = 1).
-PDFSIM_FUNC pdfsim_float scene_ggx_d(pdfsim_float alpha, pdfsim_float cos_h)
+// GGX normal distribution D(h) (1 / sr; projected: integral of D cos_h = 1) from cos_h = n.h and
+// sin2_h = |n x h|^2. Taking sin^2 from the cross product rather than 1 - cos^2 keeps fp32 exact
+// enough for sharp lobes: at alpha = 0.002, 1 - cos^2 loses ~3 % of its digits to cancellation
+// (measured here: a 1.2 % excess in the directional albedo of a smooth metal before this form).
+PDFSIM_FUNC pdfsim_float scene_ggx_d(pdfsim_float alpha, pdfsim_float cos_h, pdfsim_float sin2_h)
 {
     if (!(cos_h > 0.0f)) return 0.0f;
     pdfsim_float a2 = alpha * alpha;
-    pdfsim_float c2 = cos_h * cos_h;
-    pdfsim_float t = c2 * (a2 - 1.0f) + 1.0f;  // = cos^2 (a2 + tan^2) ; >= a2 > 0
+    pdfsim_float t = cos_h * cos_h * a2 + max(sin2_h, 0.0f);  // = cos^2 (a2 + tan^2) > 0
     return a2 / (PDFSIM_PI * t * t);
 }
 
@@ -81,7 +85,7 @@ PDFSIM_FUNC pdfsim_float3 scene_fresnel_schlick(pdfsim_float3 f0, pdfsim_float c
     pdfsim_float m = 1.0f - pdfsim_saturate(cos_d);
     pdfsim_float m2 = m * m;
     pdfsim_float w = m2 * m2 * m;
-    return f0 + (pdfsim_float3(1.0f) - f0) * w;
+    return f0 + (pdfsim_float3(1.0f, 1.0f, 1.0f) - f0) * w;
 }
 
 // f(v, l) * max(0, n.l): the BRDF times the cosine at the surface (1 / sr), for unit n, v (towards
@@ -90,21 +94,29 @@ PDFSIM_FUNC pdfsim_float3 scene_brdf_cos(SceneShadingMaterial m, pdfsim_float3 n
 {
     pdfsim_float cos_v = dot(n, v);
     pdfsim_float cos_l = dot(n, l);
-    if (!(cos_v > 0.0f) || !(cos_l > 0.0f)) return pdfsim_float3(0.0f);
+    // NaN fails the comparisons; +Inf (non-finite input vectors) is refused explicitly.
+    if (!(cos_v > 0.0f) || !(cos_l > 0.0f) || !pdfsim_is_finite(cos_v) || !pdfsim_is_finite(cos_l)) return pdfsim_float3(0.0f, 0.0f, 0.0f);
     pdfsim_float metallic = pdfsim_clamp_finite(m.metallic, 0.0f, 1.0f);
     pdfsim_float3 base = pdfsim_float3(pdfsim_clamp_finite(m.base_color.x, 0.0f, 1.0f),
                                        pdfsim_clamp_finite(m.base_color.y, 0.0f, 1.0f),
                                        pdfsim_clamp_finite(m.base_color.z, 0.0f, 1.0f));
     pdfsim_float f0d = pdfsim_clamp_finite(m.f0, 0.0f, 1.0f);
-    pdfsim_float3 f0 = pdfsim_float3(f0d) * (1.0f - metallic) + base * metallic;
+    pdfsim_float3 f0 = pdfsim_float3(f0d, f0d, f0d) * (1.0f - metallic) + base * metallic;
     pdfsim_float3 h = pdfsim_safe_normalize(v + l, n);
+    pdfsim_float3 nxh = cross(n, h);
     pdfsim_float alpha = scene_ggx_alpha(m.roughness);
-    pdfsim_float d = scene_ggx_d(alpha, dot(n, h));
+    pdfsim_float d = scene_ggx_d(alpha, dot(n, h), dot(nxh, nxh));
     pdfsim_float g = scene_smith_g2(alpha, cos_v, cos_l);
     pdfsim_float3 f = scene_fresnel_schlick(f0, dot(v, h));
     // D G F / (4 cos_v cos_l) * cos_l = D G F / (4 cos_v)
     pdfsim_float3 specular = f * (d * g / (4.0f * cos_v));
-    pdfsim_float3 diffuse = base * ((1.0f - metallic) * cos_l / PDFSIM_PI);
+    // The diffuse layer gets what the interface transmits on the way in and out,
+    // (1 - F(n.l)) (1 - F(n.v)): symmetric in v and l (reciprocal), and it keeps a white
+    // dielectric at or below 1 at grazing view, where F(v.h)-style weights give up to 1.6
+    // (measured here, tests/sample_scene).
+    pdfsim_float3 t_in = pdfsim_float3(1.0f, 1.0f, 1.0f) - scene_fresnel_schlick(f0, cos_l);
+    pdfsim_float3 t_out = pdfsim_float3(1.0f, 1.0f, 1.0f) - scene_fresnel_schlick(f0, cos_v);
+    pdfsim_float3 diffuse = base * t_in * t_out * ((1.0f - metallic) * cos_l / PDFSIM_PI);
     return diffuse + specular;
 }
 
@@ -151,7 +163,7 @@ PDFSIM_FUNC pdfsim_float3 scene_perturbed_normal(SceneMaterial m, pdfsim_float u
     pdfsim_float pv = PDFSIM_TWO_PI * pdfsim_fract(v * freq);
     pdfsim_float dhdu = amplitude * cos(pu) * sin(pv);
     pdfsim_float dhdv = amplitude * sin(pu) * cos(pv);
-    pdfsim_float3 t = pdfsim_safe_normalize(tangent - n * dot(n, tangent), pdfsim_float3(0.0f));
+    pdfsim_float3 t = pdfsim_safe_normalize(tangent - n * dot(n, tangent), pdfsim_float3(0.0f, 0.0f, 0.0f));
     if (!(dot(t, t) > 0.5f)) return n;  // degenerate tangent: no perturbation
     pdfsim_float3 b = cross(n, t) * (bitangent_sign < 0.0f ? -1.0f : 1.0f);
     return pdfsim_safe_normalize(n - t * dhdu - b * dhdv, n);

@@ -99,10 +99,10 @@ PDFSIM_FUNC pdfsim_float3 scene_vpl_contribution(SceneRectLight light, SceneVpl 
 {
     pdfsim_float3 to_light = scene_vpl_position(light, vpl, previous) - position;
     pdfsim_float d2 = dot(to_light, to_light);
-    if (!(d2 > 1e-8f) || !pdfsim_is_finite(d2)) return pdfsim_float3(0.0f);
+    if (!(d2 > 1e-8f) || !pdfsim_is_finite(d2)) return pdfsim_float3(0.0f, 0.0f, 0.0f);
     pdfsim_float3 l = to_light * pdfsim_rsqrt(d2);
     pdfsim_float cos_l = -dot(scene_rect_light_normal(light, previous), l);
-    if (!(cos_l > 0.0f)) return pdfsim_float3(0.0f);
+    if (!(cos_l > 0.0f)) return pdfsim_float3(0.0f, 0.0f, 0.0f);
     pdfsim_float3 fcos = scene_brdf_cos(material, n, v, l);
     return fcos * scene_vpl_radiance(light) * (scene_vpl_area(light) * cos_l / d2);
 }
