@@ -1,0 +1,116 @@
+// cli.cpp - see cli.hpp. Strict parsing: whole-string numbers, ranges checked here so that a bad
+// value never reaches the GPU.
+#include "cli.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+
+namespace vgb {
+
+const char* usage_text() {
+    return "usage: pdfsim_vulkan_gbuffer [options]\n"
+           "  --scene NAME|PATH     built-in scene (contact, glossy, materials, animated) or a JSON file; default contact\n"
+           "  --method M            none|geometric|material|lin|pdfsim|hybrid; default hybrid\n"
+           "  --normalization N     inv_m|pairwise|pairwise_soft; default inv_m (the talk's 1/M)\n"
+           "  --bias-correction B   off|ray_traced (visibility in the MIS weights, with visibility reuse); default off\n"
+           "  --rpp R               1|1.25|1.5|1.75|2 shadow rays per pixel; default 1 (visibility reuse only)\n"
+           "  --adaptive            final rays go first to pixels with a short history\n"
+           "  --no-visibility-reuse visibility evaluated in every resampled target instead\n"
+           "  --writeback           write final visibility back into the stored reservoir\n"
+           "  --frames N            frames to render (1..100000); default 8\n"
+           "  --warmup N            frames left out of the timing medians; default 2\n"
+           "  --width W --height H  1..8192; default 640x360\n"
+           "  --seed S              random seed (0..2^31); default 1\n"
+           "  --candidates M        initial RIS candidates 1..64; default 32\n"
+           "  --neighbors K         spatial neighbours 0..16; default 4\n"
+           "  --radius PX           spatial radius in pixels 1..4096; default 30\n"
+           "  --vpls N              virtual point lights per scene 1..4000000; default: the scene's (1M)\n"
+           "  --out DIR             output folder; default ./pdfsim_vgb_out\n"
+           "  --reference           render the converged reference (full visibility, no reuse)\n"
+           "  --reference-samples N light samples per pixel for --reference 1..1048576; default 1024\n"
+           "  --shader-lang L       glsl|hlsl; default glsl\n"
+           "  --validate            Khronos validation + synchronization validation\n"
+           "  --device D            physical device index or name substring\n"
+           "  --export DIR          write the scene (PLY + JSON) as the sample sees it at the last frame\n"
+           "  --help                this text\n"
+           "Exit status: 0 success, 2 bad command line or scene file, 1 runtime failure.\n";
+}
+
+namespace {
+
+long long parse_int(const std::string& opt, const char* s, long long lo, long long hi) {
+    errno = 0;
+    char* end = nullptr;
+    long long v = std::strtoll(s, &end, 10);
+    if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi)
+        throw UsageError(opt + ": '" + s + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+float parse_float(const std::string& opt, const char* s, float lo, float hi) {
+    errno = 0;
+    char* end = nullptr;
+    float v = std::strtof(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+        throw UsageError(opt + ": '" + s + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+std::string one_of(const std::string& opt, const char* s, const std::set<std::string>& allowed) {
+    if (allowed.count(s)) return s;
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "" : "|") + a;
+    throw UsageError(opt + ": unknown value '" + std::string(s) + "' (allowed: " + list + ")");
+}
+
+}  // namespace
+
+Options parse_command_line(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> const char* {
+            if (i + 1 >= argc) throw UsageError(a + ": missing value");
+            return argv[++i];
+        };
+        if (a == "--help" || a == "-h") o.help = true;
+        else if (a == "--scene") o.scene = value();
+        else if (a == "--method") o.method = one_of(a, value(), {"none", "geometric", "material", "lin", "pdfsim", "hybrid"});
+        else if (a == "--normalization") o.normalization = one_of(a, value(), {"inv_m", "pairwise", "pairwise_soft"});
+        else if (a == "--bias-correction") o.bias_correction = one_of(a, value(), {"off", "ray_traced"});
+        else if (a == "--rpp") {
+            const char* s = value();
+            float r = parse_float(a, s, 1.0f, 2.0f);
+            if (r != 1.0f && r != 1.25f && r != 1.5f && r != 1.75f && r != 2.0f)
+                throw UsageError("--rpp: '" + std::string(s) + "' is not one of 1, 1.25, 1.5, 1.75, 2");
+            o.rpp = r;
+        }
+        else if (a == "--adaptive") o.adaptive = true;
+        else if (a == "--no-visibility-reuse") o.visibility_reuse = false;
+        else if (a == "--writeback") o.writeback = true;
+        else if (a == "--frames") o.frames = static_cast<uint32_t>(parse_int(a, value(), 1, 100000));
+        else if (a == "--warmup") o.warmup = static_cast<uint32_t>(parse_int(a, value(), 0, 100000));
+        else if (a == "--width") o.width = static_cast<uint32_t>(parse_int(a, value(), 1, 8192));
+        else if (a == "--height") o.height = static_cast<uint32_t>(parse_int(a, value(), 1, 8192));
+        else if (a == "--seed") o.seed = static_cast<uint32_t>(parse_int(a, value(), 0, 2147483648ll));
+        else if (a == "--candidates") o.candidates = static_cast<uint32_t>(parse_int(a, value(), 1, 64));
+        else if (a == "--neighbors") o.neighbors = static_cast<uint32_t>(parse_int(a, value(), 0, 16));
+        else if (a == "--radius") o.radius = parse_float(a, value(), 1.0f, 4096.0f);
+        else if (a == "--vpls") o.vpls = parse_int(a, value(), 1, 4000000);
+        else if (a == "--out") o.out = value();
+        else if (a == "--reference") o.reference = true;
+        else if (a == "--reference-samples") o.reference_samples = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
+        else if (a == "--shader-lang") o.shader_lang = one_of(a, value(), {"glsl", "hlsl"});
+        else if (a == "--validate") o.validate = true;
+        else if (a == "--device") o.device = value();
+        else if (a == "--export") o.export_dir = value();
+        else throw UsageError("unknown option '" + a + "' (see --help)");
+    }
+    if (o.out.empty()) throw UsageError("--out: empty path");
+    return o;
+}
+
+}  // namespace vgb

@@ -1,0 +1,47 @@
+// cli.hpp - the sample's command line: every option, its default and its allowed values.
+// parse_command_line() throws UsageError naming the option for anything unknown or invalid;
+// main() prints it and exits 2.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace vgb {
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Options {
+    std::string scene = "contact";     // built-in scene name or a path to a .json file
+    std::string method = "hybrid";     // none|geometric|material|lin|pdfsim|hybrid
+    std::string normalization = "inv_m";  // inv_m|pairwise|pairwise_soft (PDFSIM_NORMALIZATION_*)
+    std::string bias_correction = "off";  // off|ray_traced (PDFSIM_BIAS_CORRECTION_*)
+    float rpp = 1.0f;                  // rays per pixel: 1, 1.25, 1.5, 1.75 or 2
+    bool adaptive = false;             // final rays first to pixels with a short history
+    bool visibility_reuse = true;      // --no-visibility-reuse: visibility in every resampled target
+    bool writeback = false;            // final visibility written back into the stored reservoir
+    uint32_t frames = 8;               // frames rendered; outputs are of the last one
+    uint32_t warmup = 2;               // frames left out of the timing medians
+    uint32_t width = 640, height = 360;
+    uint32_t seed = 1;                 // offsets the SDK's frame_index (its random streams)
+    uint32_t candidates = 32;          // M: initial RIS candidates (PdfsimParams.initial_candidates)
+    uint32_t neighbors = 4;            // k: spatial neighbours (PdfsimParams.spatial_samples)
+    float radius = 30.0f;              // spatial radius in pixels (PdfsimParams.spatial_radius)
+    int64_t vpls = -1;                 // VPLs per scene (-1: the scene's own count, default 1M)
+    std::string out = "pdfsim_vgb_out";  // output folder, relative to the working directory
+    bool reference = false;            // render the converged reference instead of ReSTIR
+    uint32_t reference_samples = 1024; // light samples per pixel of --reference
+    std::string shader_lang = "glsl";  // glsl|hlsl (HLSL compiled by glslang)
+    bool validate = false;             // Khronos validation + synchronization validation
+    std::string device;                // index or name substring; "" = first suitable device
+    std::string export_dir;            // --export DIR: write the scene as seen at the last frame
+    bool help = false;
+};
+
+// argv as given to main(). Throws UsageError.
+Options parse_command_line(int argc, char** argv);
+const char* usage_text();
+
+}  // namespace vgb

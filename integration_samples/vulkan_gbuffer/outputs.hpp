@@ -1,0 +1,30 @@
+// outputs.hpp - images and the run record: OpenEXR (linear float RGBA), PNG through libpng
+// (tone-mapped, sRGB), and image statistics used by the record and the tests.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vgb {
+
+// Linear RGBA, row-major, top row first, 4 floats per pixel.
+struct ImageRGBA {
+    uint32_t width = 0, height = 0;
+    std::vector<float> rgba;
+};
+
+// 32-bit float RGBA EXR (OpenEXR, ZIP compression). Throws std::runtime_error naming the file.
+void write_exr(const std::string& path, const ImageRGBA& image);
+// Reads back what write_exr writes (R, G, B, A as float). Throws std::runtime_error.
+ImageRGBA read_exr(const std::string& path);
+
+// 8-bit sRGB PNG of exposure * rgb through the Reinhard curve x / (1 + x), so a debug view with
+// values above 1 keeps its shape; NaN and Inf are written as magenta (they should never occur).
+// Throws std::runtime_error naming the file.
+void write_png(const std::string& path, const ImageRGBA& image, float exposure = 1.0f);
+
+// Count of NaN or Inf floats in the image (every channel).
+size_t count_non_finite(const ImageRGBA& image);
+
+}  // namespace vgb

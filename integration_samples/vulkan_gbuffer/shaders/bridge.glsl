@@ -1,0 +1,45 @@
+// ============================================================================================
+// bridge.glsl - THE SAMPLE'S pdfsim BRIDGE, GLSL side: the buffers (set 0, frame_constants.h)
+// and then the bridge bodies, which are one text for both languages (sample_bridge.h).
+// Included by every GLSL shader of the sample; the HLSL twin is bridge.hlsl.
+// Define VGB_READ_ONLY before including it in raster stages (no stores there).
+// ============================================================================================
+#extension GL_GOOGLE_include_directive : require
+#include "pdfsim/pdfsim.glsl"
+#include "scene_layout.h"
+#include "frame_constants.h"
+#include "gbuffer_layout.h"
+
+#ifdef VGB_READ_ONLY
+#define VGB_ACCESS readonly
+#else
+#define VGB_ACCESS
+#endif
+#define VGB_DECLARE(b, T, name) layout(std430, set = 0, binding = b) VGB_ACCESS buffer name##_block { T name[]; };
+#define VGB_GLOBAL  // a per-invocation global variable needs no qualifier in GLSL
+
+VGB_DECLARE(VGB_B_FRAME, VgbFrameConstants, g_frame)
+VGB_DECLARE(VGB_B_VERTICES, SceneVertex, g_vertices)
+VGB_DECLARE(VGB_B_TRIANGLES, SceneTriangle, g_triangles)
+VGB_DECLARE(VGB_B_BVH_NODES, SceneBvhNode, g_bvh_nodes)
+VGB_DECLARE(VGB_B_BVH_TRIANGLES, SceneBvhTriangle, g_bvh_triangles)
+VGB_DECLARE(VGB_B_MATERIALS, SceneMaterial, g_materials)
+VGB_DECLARE(VGB_B_LIGHTS, SceneRectLight, g_lights)
+VGB_DECLARE(VGB_B_VPLS, SceneVpl, g_vpls)
+VGB_DECLARE(VGB_B_ALIAS, SceneAliasEntry, g_alias)
+VGB_DECLARE(VGB_B_GBUFFER, vec4, g_gbuffer)
+VGB_DECLARE(VGB_B_GBUFFER_PREV, vec4, g_gbuffer_prev)
+#ifndef VGB_READ_ONLY
+VGB_DECLARE(VGB_B_INITIAL, PdfsimPackedReservoir, g_initial)
+VGB_DECLARE(VGB_B_ESTIMATOR, vec4, g_estimator)
+VGB_DECLARE(VGB_B_TEMPORAL, PdfsimPackedReservoir, g_temporal)
+VGB_DECLARE(VGB_B_LOBES, PdfsimPackedLobeState, g_lobes)
+VGB_DECLARE(VGB_B_LOBES_PREV, PdfsimPackedLobeState, g_lobes_prev)
+VGB_DECLARE(VGB_B_RESERVOIRS, PdfsimPackedReservoir, g_reservoirs)
+VGB_DECLARE(VGB_B_RESERVOIRS_PREV, PdfsimPackedReservoir, g_reservoirs_prev)
+VGB_DECLARE(VGB_B_BEAUTY, vec4, g_beauty)
+VGB_DECLARE(VGB_B_DEBUG, vec4, g_debug)
+VGB_DECLARE(VGB_B_REFERENCE, vec4, g_reference)
+#endif
+
+#include "sample_bridge.h"

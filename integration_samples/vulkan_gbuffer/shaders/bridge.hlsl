@@ -1,0 +1,48 @@
+// ============================================================================================
+// bridge.hlsl - THE SAMPLE'S pdfsim BRIDGE, HLSL side: the buffers (set 0, frame_constants.h)
+// and then the bridge bodies, which are one text for both languages (sample_bridge.h).
+// Included by every HLSL shader of the sample; the GLSL twin is bridge.glsl.
+// Define VGB_READ_ONLY before including it in raster stages (no stores there).
+// ============================================================================================
+#include "pdfsim/pdfsim.hlsli"
+#include "scene_layout.h"
+#include "frame_constants.h"
+#include "gbuffer_layout.h"
+
+// register() as well as vk::binding, so a DXIL build binds the same slots.
+#ifdef VGB_READ_ONLY
+#define VGB_DECLARE(b, T, name) [[vk::binding(b, 0)]] StructuredBuffer<T> name : register(t##b);
+#else
+#define VGB_DECLARE(b, T, name) [[vk::binding(b, 0)]] RWStructuredBuffer<T> name : register(u##b);
+#endif
+#define VGB_GLOBAL static  // a per-invocation global variable
+
+VGB_DECLARE(0, VgbFrameConstants, g_frame)
+VGB_DECLARE(1, SceneVertex, g_vertices)
+VGB_DECLARE(2, SceneTriangle, g_triangles)
+VGB_DECLARE(3, SceneBvhNode, g_bvh_nodes)
+VGB_DECLARE(4, SceneBvhTriangle, g_bvh_triangles)
+VGB_DECLARE(5, SceneMaterial, g_materials)
+VGB_DECLARE(6, SceneRectLight, g_lights)
+VGB_DECLARE(7, SceneVpl, g_vpls)
+VGB_DECLARE(8, SceneAliasEntry, g_alias)
+VGB_DECLARE(9, float4, g_gbuffer)
+VGB_DECLARE(10, float4, g_gbuffer_prev)
+#ifndef VGB_READ_ONLY
+VGB_DECLARE(11, PdfsimPackedReservoir, g_initial)
+VGB_DECLARE(12, float4, g_estimator)
+VGB_DECLARE(13, PdfsimPackedReservoir, g_temporal)
+VGB_DECLARE(14, PdfsimPackedLobeState, g_lobes)
+VGB_DECLARE(15, PdfsimPackedLobeState, g_lobes_prev)
+VGB_DECLARE(16, PdfsimPackedReservoir, g_reservoirs)
+VGB_DECLARE(17, PdfsimPackedReservoir, g_reservoirs_prev)
+VGB_DECLARE(18, float4, g_beauty)
+VGB_DECLARE(19, float4, g_debug)
+VGB_DECLARE(20, float4, g_reference)
+#endif
+// The literal slots above are VGB_B_* (frame_constants.h); register(u##b) needs literals.
+#if VGB_B_REFERENCE != 20 || VGB_B_GBUFFER != 9
+#error "bridge.hlsl: binding numbers out of step with frame_constants.h"
+#endif
+
+#include "sample_bridge.h"

@@ -1,0 +1,56 @@
+// frame_constants.h - the renderer's per-frame constants and the descriptor bindings, one
+// definition for GLSL, HLSL and the C++ host (renderer.cpp uploads a VgbFrameConstants as it is).
+// Include pdfsim's entry header first (pdfsim.glsl / pdfsim.hlsli / pdfsim.hpp).
+// Layout: PdfsimParams (a multiple of 16 bytes, see pdfsim/params.h) then 4-component vectors
+// only, so std430 and C++ agree with no padding rules involved.
+#ifndef VGB_FRAME_CONSTANTS_H
+#define VGB_FRAME_CONSTANTS_H
+
+// Every pass uses the same descriptor set layout (set 0, storage buffers only, all stages):
+// one layout keeps the host simple, and a pass simply ignores the bindings it does not read.
+// The *_PREV bindings are the other half of a ping-pong pair: the host keeps two descriptor
+// sets and swaps the halves every frame.
+#define VGB_B_FRAME 0            // VgbFrameConstants[1]
+#define VGB_B_VERTICES 1         // SceneVertex[]
+#define VGB_B_TRIANGLES 2        // SceneTriangle[]
+#define VGB_B_BVH_NODES 3        // SceneBvhNode[]
+#define VGB_B_BVH_TRIANGLES 4    // SceneBvhTriangle[]
+#define VGB_B_MATERIALS 5        // SceneMaterial[]
+#define VGB_B_LIGHTS 6           // SceneRectLight[]
+#define VGB_B_VPLS 7             // SceneVpl[]
+#define VGB_B_ALIAS 8            // SceneAliasEntry[]
+#define VGB_B_GBUFFER 9          // float4[4 * pixels]: this frame's G-buffer (4 planes, see gbuffer_layout.h)
+#define VGB_B_GBUFFER_PREV 10    // float4[4 * pixels]: the previous frame's
+#define VGB_B_INITIAL 11         // PdfsimPackedReservoir[pixels]: initial sampling's reservoir
+#define VGB_B_ESTIMATOR 12       // float4[pixels]: initial sampling's estimator sample (xyz dir, w weight)
+#define VGB_B_TEMPORAL 13        // PdfsimPackedReservoir[pixels]: after temporal resampling (spatial input)
+#define VGB_B_LOBES 14           // PdfsimPackedLobeState[pixels]: this frame's lobe states
+#define VGB_B_LOBES_PREV 15      // PdfsimPackedLobeState[pixels]: the previous frame's
+#define VGB_B_RESERVOIRS 16      // PdfsimPackedReservoir[pixels]: this frame's final reservoirs (shading, next history)
+#define VGB_B_RESERVOIRS_PREV 17 // PdfsimPackedReservoir[pixels]: the previous frame's (temporal history)
+#define VGB_B_BEAUTY 18          // float4[pixels]: linear radiance (W m^-2 sr^-1), a = 1
+#define VGB_B_DEBUG 19           // float4[2 * pixels]: debug views (VGB_DEBUG_*)
+#define VGB_B_REFERENCE 20       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
+#define VGB_BINDING_COUNT 21
+
+// Debug planes (VGB_B_DEBUG, plane * pixels + pixel):
+//   plane 0: lobe axis xyz (unit, 0 when empty), w: vMF sharpness
+//   plane 1: x: mean acceptance weight of the visited spatial neighbours (-1: none visited),
+//            y: rejected-neighbour count (visited minus used), z: final reservoir M, w: shadow rays traced
+#define VGB_DEBUG_PLANES 2
+
+struct VgbFrameConstants
+{
+    PdfsimParams params;            // the SDK's parameters; params.frame_index = seed * 65536 + frame
+    pdfsim_float4 view_proj[4];     // columns of clip-from-world (Vulkan clip space: y down, depth 0..1)
+    pdfsim_float4 prev_view_proj[4];  // the previous frame's (motion vectors, frame 0: equal)
+    pdfsim_float4 camera_position;  // xyz: eye (m); w: 0
+    pdfsim_float4 prev_camera_position;
+    pdfsim_uint4 sizes;             // x: width, y: height (pixels); z: VPL count; w: rect light count
+    pdfsim_uint4 modes;             // x: final-ray quarters 0..4 (--rpp 1 -> 0 ... 2 -> 4); y: adaptive;
+                                    // z: final-visibility write-back; w: visibility inside every target (--no-visibility-reuse)
+    pdfsim_uint4 reference;         // x: first reference sample index, y: samples in this dispatch (--reference);
+                                    // z: 1 when a previous frame exists (temporal history valid), w: 0
+};
+
+#endif  // VGB_FRAME_CONSTANTS_H
