@@ -8,13 +8,18 @@ if(NOT TARGET vgb_scene)
                      "${CMAKE_BINARY_DIR}/vgb_scene_for_tests")
 endif()
 
+find_package(nlohmann_json 3 CONFIG REQUIRED)  # the export test reads the JSON back
 pdfsim_add_catch_test(pdfsim_sample_scene_tests LABEL cpu
     SOURCES
         sample_scene_support.cpp
+        test_animation.cpp
         test_brdf.cpp
         test_bvh.cpp
+        test_export.cpp
+        test_fuzz.cpp
         test_lights.cpp
-    LIBS vgb_scene)
+        test_loader.cpp
+    LIBS vgb_scene nlohmann_json::nlohmann_json)
 
 # The same headers as GLSL and HLSL: built and validated (spirv-val) with the project's HLSL
 # compilers; a header outside the portable subset fails the build.
