@@ -59,6 +59,11 @@ if(PDFSIM_BUILD_TESTS OR PDFSIM_BUILD_SAMPLES)
 endif()
 set(PDFSIM_SHADER_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/shaders_include")
 include(cmake/PdfsimShaders.cmake)
+# DXC and Slang beside glslang for the project's own HLSL (test tooling, never installed):
+# sets PDFSIM_HLSL_COMPILERS for pdfsim_add_shader(... COMPILERS ${PDFSIM_HLSL_COMPILERS}).
+if(PDFSIM_BUILD_TESTS OR PDFSIM_BUILD_SAMPLES)
+    include(tests/tools/hlsl_compilers.cmake)
+endif()
 
 # ---------------------------------------------------------------------------
 # Samples and tests.

@@ -81,7 +81,8 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     self_info.connection_length = 0.0f;
     pdfsim_bool lobes_used = pdfsim_heuristic_uses_lobes(p);
     // The pixel's own comparison lobe, fitted once for all neighbours.
-    PdfsimVmf self_lobe = lobes_used ? pdfsim_comparison_lobe(self_info.lobe, p) : pdfsim_vmf_uniform();
+    PdfsimVmf self_lobe = pdfsim_vmf_uniform();
+    if (lobes_used) self_lobe = pdfsim_comparison_lobe(self_info.lobe, p);
 
     // Pass 1: which neighbours exist and how much each is accepted.
     pdfsim_int2 nb_pixel[PDFSIM_MAX_SPATIAL_SAMPLES];
@@ -99,9 +100,9 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         pdfsim_int2 q = pdfsim_int2(px + off.x, py + off.y);
         nb_pixel[j] = q;
         if (q.x < 0 || q.y < 0 || q.x >= vw || q.y >= vh) continue;
-        PdfsimBridgeSurface ns;
-        PdfsimReservoir nr;
-        PdfsimLobeState nl;
+        PdfsimBridgeSurface ns = surface;  // initialized: DXC -Wall warns on uninitialized out arguments
+        PdfsimReservoir nr = pdfsim_reservoir_empty();
+        PdfsimLobeState nl = pdfsim_lobe_state_reset();
         if (!pdfsim_bridge_load_surface(q, false, ns)) continue;
         if (!pdfsim_bridge_load_reservoir(q, nr)) continue;
         nr = pdfsim_reservoir_sanitize(nr);
@@ -113,7 +114,8 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         other.connection_length = nr.light_id != PDFSIM_INVALID_LIGHT
                                       ? pdfsim_safe_length(pdfsim_bridge_sample_vector(surface, nr.light_id, nr.light_uv, false))
                                       : 0.0f;
-        PdfsimVmf other_lobe = lobes_used ? pdfsim_comparison_lobe(other.lobe, p) : pdfsim_vmf_uniform();
+        PdfsimVmf other_lobe = pdfsim_vmf_uniform();
+        if (lobes_used) other_lobe = pdfsim_comparison_lobe(other.lobe, p);
         pdfsim_float a = pdfsim_acceptance_with_lobes(self_info, other, self_lobe, other_lobe, p);
         res.acceptance_sum += a;
         nb_conf[j] = pdfsim_effective_confidence(a, nr.M, p.normalization);
@@ -128,29 +130,29 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     pdfsim_bool inv_m = p.normalization == PDFSIM_NORMALIZATION_INV_M;
     PdfsimReservoir r = pdfsim_reservoir_empty();
     pdfsim_float m_c_weight = 0.0f;  // pairwise: the canonical sample's MIS weight
-    for (pdfsim_uint j = 0u; j < PDFSIM_MAX_SPATIAL_SAMPLES; ++j)
+    for (pdfsim_uint j2 = 0u; j2 < PDFSIM_MAX_SPATIAL_SAMPLES; ++j2)
     {
-        if (j >= k) continue;
-        if (!(nb_conf[j] > 0.0f)) continue;
-        PdfsimBridgeSurface ns;
-        PdfsimReservoir nr;
-        if (!pdfsim_bridge_load_surface(nb_pixel[j], false, ns)) continue;
-        if (!pdfsim_bridge_load_reservoir(nb_pixel[j], nr)) continue;
+        if (j2 >= k) continue;
+        if (!(nb_conf[j2] > 0.0f)) continue;
+        PdfsimBridgeSurface ns = surface;  // initialized: DXC -Wall warns on uninitialized out arguments
+        PdfsimReservoir nr = pdfsim_reservoir_empty();
+        if (!pdfsim_bridge_load_surface(nb_pixel[j2], false, ns)) continue;
+        if (!pdfsim_bridge_load_reservoir(nb_pixel[j2], nr)) continue;
         nr = pdfsim_reservoir_sanitize(nr);
         pdfsim_bool n_has = nr.light_id != PDFSIM_INVALID_LIGHT;
         pdfsim_float ti_c = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, nr.light_id, nr.light_uv, false)) : 0.0f;
         if (inv_m)
         {
-            pdfsim_reservoir_combine(r, nr, ti_c, nb_conf[j], nb_conf[j], pdfsim_rng_next(rng));
+            pdfsim_reservoir_combine(r, nr, ti_c, nb_conf[j2], nb_conf[j2], pdfsim_rng_next(rng));
             continue;
         }
         pdfsim_float ti_i = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(ns, nr.light_id, nr.light_uv, false)) : 0.0f;
         pdfsim_float tc_i = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(ns, canonical.light_id, canonical.light_uv, false)) : 0.0f;
         pdfsim_float di = m_n * ti_i + mc * ti_c;
-        pdfsim_float wi = di > 0.0f ? nb_conf[j] * ti_i / di : 0.0f;
+        pdfsim_float wi = di > 0.0f ? nb_conf[j2] * ti_i / di : 0.0f;
         pdfsim_float dc = m_n * tc_i + mc * tc_c;
-        m_c_weight += dc > 0.0f ? (nb_conf[j] / m_n) * mc * tc_c / dc : 0.0f;
-        pdfsim_reservoir_combine(r, nr, ti_c, wi, nb_conf[j], pdfsim_rng_next(rng));
+        m_c_weight += dc > 0.0f ? (nb_conf[j2] / m_n) * mc * tc_c / dc : 0.0f;
+        pdfsim_reservoir_combine(r, nr, ti_c, wi, nb_conf[j2], pdfsim_rng_next(rng));
     }
     if (inv_m)
     {

@@ -28,11 +28,19 @@ foreach(_lang GLSL HLSL)
     endif()
     foreach(_variant 0 1 2)
         set(_t pdfsim_bench_${_lang}_${_variant})
+        # HLSL: also through DXC and Slang (compiled and validated; the benchmark runs glslang's).
+        set(_compilers GLSLANG)
+        if(_lang STREQUAL "HLSL")
+            set(_compilers ${PDFSIM_HLSL_COMPILERS})
+        endif()
         pdfsim_add_shader(${_t}
             SOURCE ${_src}
             LANG ${_lang}
             STAGE comp
-            DEFINES PDFSIM_BENCH_VARIANT=${_variant})
+            DEFINES PDFSIM_BENCH_VARIANT=${_variant}
+            COMPILERS ${_compilers}
+            DXC_FLAGS ${PDFSIM_TEST_DXC_FLAGS}
+            SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})
         list(APPEND _bench_spv_targets ${_t})
         list(APPEND _bench_spv_defs
             "PDFSIM_BENCH_SPV_${_lang}_${_variant}=\"$<TARGET_PROPERTY:${_t},PDFSIM_SPIRV_FILE>\"")

@@ -12,26 +12,53 @@ string(REGEX REPLACE "^#define PARITY_PARTS ([0-9]+).*" "\\1" _parity_parts "${_
 math(EXPR _parity_last_part "${_parity_parts} - 1")
 set(_parity_shaders "")
 set(_parity_defs "")
+# The HLSL parts are built by every compiler of PDFSIM_HLSL_COMPILERS (glslang, DXC, Slang:
+# tests/tools/hlsl_compilers.cmake); the test runs glslang's, DXC's (-HV 2021) and Slang's
+# (HLSL mode) SPIR-V. A compiler that is missing leaves its list empty and its cases fail.
+# -Wno-uninitialized: parity_body.h passes fresh locals to the bridge's out parameters; the SDK
+# headers themselves are held to DXC -Wall -WX by tests/shaders.
+set(_parity_dxc_flags ${PDFSIM_TEST_DXC_FLAGS} -Wno-uninitialized)
+set(_list_DXC "")
+set(_list_SLANG "")
 foreach(_lang GLSL HLSL)
     string(TOLOWER "${_lang}" _l)
+    set(_compilers GLSLANG)
     if(_lang STREQUAL "GLSL")
         set(_src parity.comp)
     else()
         set(_src parity.hlsl)
+        set(_compilers ${PDFSIM_HLSL_COMPILERS})
     endif()
     set(_list "")
     foreach(_part RANGE ${_parity_last_part})
-        pdfsim_add_shader(pdfsim_gpu_parity_${_l}_${_part} SOURCE ${_src} LANG ${_lang} STAGE comp
-            OUTPUT spv/parity_${_l}_${_part}.spv INCLUDE_DIRS "${_parity_dir}" DEFINES PARITY_PART=${_part})
-        list(APPEND _parity_shaders pdfsim_gpu_parity_${_l}_${_part})
-        string(APPEND _list "\"$<TARGET_PROPERTY:pdfsim_gpu_parity_${_l}_${_part},PDFSIM_SPIRV_FILE>\",")
+        set(_t pdfsim_gpu_parity_${_l}_${_part})
+        pdfsim_add_shader(${_t} SOURCE ${_src} LANG ${_lang} STAGE comp
+            OUTPUT spv/parity_${_l}_${_part}.spv INCLUDE_DIRS "${_parity_dir}" DEFINES PARITY_PART=${_part}
+            COMPILERS ${_compilers} DXC_FLAGS ${_parity_dxc_flags} SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})
+        list(APPEND _parity_shaders ${_t})
+        string(APPEND _list "\"$<TARGET_PROPERTY:${_t},PDFSIM_SPIRV_FILE_GLSLANG>\",")
+        foreach(_c DXC SLANG)
+            if(_c IN_LIST _compilers)
+                string(APPEND _list_${_c} "\"$<TARGET_PROPERTY:${_t},PDFSIM_SPIRV_FILE_${_c}>\",")
+            endif()
+        endforeach()
     endforeach()
     list(APPEND _parity_defs "PARITY_${_lang}_SPVS=${_list}")
 endforeach()
+list(APPEND _parity_defs "PARITY_DXC_SPVS=${_list_DXC}" "PARITY_SLANG_SPVS=${_list_SLANG}")
 pdfsim_add_shader(pdfsim_params_layout_glsl SOURCE params_layout.comp LANG GLSL STAGE comp
     OUTPUT spv/params_layout_glsl.spv INCLUDE_DIRS "${_parity_dir}")
 pdfsim_add_shader(pdfsim_params_layout_hlsl SOURCE params_layout.hlsl LANG HLSL STAGE comp
-    OUTPUT spv/params_layout_hlsl.spv INCLUDE_DIRS "${_parity_dir}")
+    OUTPUT spv/params_layout_hlsl.spv INCLUDE_DIRS "${_parity_dir}"
+    COMPILERS ${PDFSIM_HLSL_COMPILERS} DXC_FLAGS ${PDFSIM_TEST_DXC_FLAGS} SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})
+foreach(_c DXC SLANG)
+    if(_c IN_LIST PDFSIM_HLSL_COMPILERS)
+        list(APPEND _parity_defs
+            "PARAMS_LAYOUT_${_c}_SPV=\"$<TARGET_PROPERTY:pdfsim_params_layout_hlsl,PDFSIM_SPIRV_FILE_${_c}>\"")
+    else()
+        list(APPEND _parity_defs "PARAMS_LAYOUT_${_c}_SPV=\"\"")
+    endif()
+endforeach()
 list(APPEND _parity_shaders pdfsim_params_layout_glsl pdfsim_params_layout_hlsl)
 # All shaders of this folder: cmake --build <dir> --target pdfsim_gpu_parity_shaders
 add_custom_target(pdfsim_gpu_parity_shaders DEPENDS ${_parity_shaders})

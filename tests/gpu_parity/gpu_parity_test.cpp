@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#if !defined(PARITY_GLSL_SPVS) || !defined(PARITY_HLSL_SPVS)
-#error "PARITY_GLSL_SPVS and PARITY_HLSL_SPVS must list the parts of the parity shader (\"a.spv\", \"b.spv\", ...)"
+#if !defined(PARITY_GLSL_SPVS) || !defined(PARITY_HLSL_SPVS) || !defined(PARITY_DXC_SPVS) || !defined(PARITY_SLANG_SPVS)
+#error "PARITY_{GLSL,HLSL,DXC,SLANG}_SPVS must list the parts of the parity shader (\"a.spv\", \"b.spv\", ...)"
 #endif
 
 using pdfsim_test::ComputeBuffer;
@@ -55,6 +55,17 @@ const parity::Evaluation& cpu()
 
 const std::vector<std::string> kGlslParts = {PARITY_GLSL_SPVS};
 const std::vector<std::string> kHlslParts = {PARITY_HLSL_SPVS};
+// The same HLSL built by DXC (-spirv -HV 2021) and by Slang (-lang hlsl); empty when the build
+// found no DXC/Slang (tests/tools/hlsl_compilers.cmake), and then those cases fail, not skip.
+const std::vector<std::string> kDxcParts = {PARITY_DXC_SPVS};
+const std::vector<std::string> kSlangParts = {PARITY_SLANG_SPVS};
+
+void require_built(const char* compiler, const std::vector<std::string>& parts)
+{
+    if (parts.empty() || parts.front().empty())
+        FAIL(compiler << " SPIR-V was not built: run scripts/install-deps.sh (it fetches DXC and Slang), "
+                         "then configure and build again");
+}
 
 // Runs every part of one language's parity shader over the whole table, into one output buffer
 // (each part writes only its own functions; the others keep the sentinel).
@@ -125,6 +136,18 @@ TEST_CASE("gpu_parity: GLSL build matches the C++ mirror on every function and r
 TEST_CASE("gpu_parity: HLSL build matches the C++ mirror on every function and row", "[gpu]")
 {
     check_language("HLSL", kHlslParts);
+}
+
+TEST_CASE("gpu_parity: HLSL built by DXC matches the C++ mirror on every function and row", "[gpu]")
+{
+    require_built("DXC", kDxcParts);
+    check_language("HLSL-DXC", kDxcParts);
+}
+
+TEST_CASE("gpu_parity: HLSL built by Slang matches the C++ mirror on every function and row", "[gpu]")
+{
+    require_built("Slang", kSlangParts);
+    check_language("HLSL-Slang", kSlangParts);
 }
 
 TEST_CASE("gpu_parity: GLSL and HLSL builds agree with each other", "[gpu]")
@@ -219,4 +242,16 @@ TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field b
 TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (HLSL)", "[gpu]")
 {
     check_params_layout(PARAMS_LAYOUT_HLSL_SPV);
+}
+
+TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (HLSL, DXC)", "[gpu]")
+{
+    require_built("DXC", {PARAMS_LAYOUT_DXC_SPV});
+    check_params_layout(PARAMS_LAYOUT_DXC_SPV);
+}
+
+TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (HLSL, Slang)", "[gpu]")
+{
+    require_built("Slang", {PARAMS_LAYOUT_SLANG_SPV});
+    check_params_layout(PARAMS_LAYOUT_SLANG_SPV);
 }

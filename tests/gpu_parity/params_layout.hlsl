@@ -4,8 +4,8 @@
 #include "pdfsim/pdfsim.hlsli"
 #include "params_fields.h"
 
-[[vk::binding(0, 0)]] RWStructuredBuffer<PdfsimParams> params_buf;
-[[vk::binding(1, 0)]] RWStructuredBuffer<uint> fields_out;
+[[vk::binding(0, 0)]] RWStructuredBuffer<PdfsimParams> params_buf : register(u0, space0);  // Vulkan; D3D12
+[[vk::binding(1, 0)]] RWStructuredBuffer<uint> fields_out : register(u1, space0);
 // glslang cannot convert ConstantBuffer<PdfsimParams> itself to a PdfsimParams value ("cannot
 // convert from ... uniform block"), so the block wraps the struct, as an engine's would.
 struct ParamsPush

@@ -4,9 +4,9 @@
 #include "pdfsim/pdfsim.hlsli"
 #include "parity_layout.h"
 
-[[vk::binding(0, 0)]] RWStructuredBuffer<uint> parity_in;
-[[vk::binding(1, 0)]] RWStructuredBuffer<uint> parity_out;
-[[vk::binding(2, 0)]] RWStructuredBuffer<uint> parity_scene;
+[[vk::binding(0, 0)]] RWStructuredBuffer<uint> parity_in : register(u0, space0);  // Vulkan; D3D12
+[[vk::binding(1, 0)]] RWStructuredBuffer<uint> parity_out : register(u1, space0);
+[[vk::binding(2, 0)]] RWStructuredBuffer<uint> parity_scene : register(u2, space0);
 struct ParityPush
 {
     uint rows;

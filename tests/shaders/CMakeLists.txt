@@ -1,5 +1,5 @@
 # tests/shaders - every public shader header compiles as GLSL and as HLSL (compute) and passes
-# spirv-val; a stage shader that leaves one bridge body out fails with a message naming it.
+# spirv-val; the HLSL with glslang, DXC and Slang (pdfsim_add_shader COMPILERS); a stage shader that leaves one bridge body out fails with a message naming it.
 #
 # For each portable header two shaders per language are generated at configure time from
 # header_test.{comp,hlsl}.in:
@@ -59,13 +59,23 @@ foreach(_h IN LISTS _pdfsim_hdr_headers)
             set(_src "${_gen}/${_name}.${_ext}")
             configure_file("header_test.${_ext}.in" "${_src}" @ONLY)
             set(_target "pdfsim_shader_hdr_${_name}")
+            # HLSL: glslang, DXC (SPIR-V and DXIL, HLSL 2018 and 2021) and Slang (HLSL and
+            # Slang mode), DXC with -Wall -WX (tests/tools/hlsl_compilers.cmake).
+            set(_compilers GLSLANG)
+            if(_lang STREQUAL "HLSL")
+                set(_compilers ${PDFSIM_HLSL_COMPILERS})
+            endif()
             pdfsim_add_shader(${_target}
                 SOURCE "${_src}"
                 LANG ${_lang}
                 STAGE comp
                 OUTPUT "${_spv_dir}/${_name}.spv"
-                INCLUDE_DIRS "${CMAKE_CURRENT_SOURCE_DIR}")
-            list(APPEND _all_spv "${_spv_dir}/${_name}.spv")
+                INCLUDE_DIRS "${CMAKE_CURRENT_SOURCE_DIR}"
+                COMPILERS ${_compilers}
+                DXC_FLAGS ${PDFSIM_TEST_DXC_FLAGS}
+                SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})
+            get_target_property(_outputs ${_target} PDFSIM_OUTPUT_FILES)
+            list(APPEND _all_spv ${_outputs})
             list(APPEND _all_targets ${_target})
         endforeach()
     endforeach()

@@ -1,7 +1,7 @@
-# cmake -DLIST_FILE=<file with one .spv path a line> -P check_spirv_built.cmake
-# Fails unless every listed file exists and starts with the SPIR-V magic number. The files are
-# written by pdfsim_add_shader(), which removes a .spv that spirv-val rejects, so a file that is
-# there has compiled and validated.
+# cmake -DLIST_FILE=<file with one .spv or .dxil path a line> -P check_spirv_built.cmake
+# Fails unless every listed file exists and starts with the SPIR-V magic number (.dxil: the DXIL
+# container's "DXBC"). The files are written by pdfsim_add_shader(), which renames an output that
+# spirv-val rejects to <file>.rejected, so a file that is there has compiled and validated.
 if(NOT EXISTS "${LIST_FILE}")
     message(FATAL_ERROR "no list of shaders: ${LIST_FILE}")
 endif()
@@ -18,7 +18,11 @@ foreach(_f IN LISTS _files)
         continue()
     endif()
     file(READ "${_f}" _magic LIMIT 4 HEX)
-    if(NOT _magic STREQUAL "03022307")
+    if(_f MATCHES "\\.dxil$")
+        if(NOT _magic STREQUAL "44584243")
+            list(APPEND _missing "${_f} (not a DXIL container: first bytes ${_magic})")
+        endif()
+    elseif(NOT _magic STREQUAL "03022307")
         list(APPEND _missing "${_f} (not SPIR-V: first word ${_magic})")
     endif()
 endforeach()
@@ -29,4 +33,4 @@ if(_missing)
     string(REPLACE ";" "\n  " _msg "${_missing}")
     message(FATAL_ERROR "header shaders not built or invalid:\n  ${_msg}")
 endif()
-message(STATUS "all ${_count} header shaders are built and start with the SPIR-V magic number")
+message(STATUS "all ${_count} header shaders are built and start with the SPIR-V (DXIL) magic number")

@@ -13,4 +13,15 @@ struct PdfsimBridgeSurface
 };
 #define PDFSIM_BRIDGE_SURFACE_DEFINED 1
 
+// A defined surface for locals that are then passed to `out` parameters (DXC -Wall warns on
+// uninitialized ones; docs/portability.md).
+PDFSIM_FUNC PdfsimBridgeSurface pdfsim_test_surface_default()
+{
+    PdfsimBridgeSurface s;
+    s.position = pdfsim_float3(0.0f, 0.0f, 0.0f);
+    s.normal = pdfsim_float3(0.0f, 0.0f, 1.0f);
+    s.roughness = 0.5f;
+    return s;
+}
+
 #endif

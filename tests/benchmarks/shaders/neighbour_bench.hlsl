@@ -6,9 +6,9 @@
 #error "define PDFSIM_BENCH_VARIANT (0 geometric, 1 similarity, 2 hybrid)"
 #endif
 
-[[vk::binding(0, 0)]] StructuredBuffer<uint4> gbuffer;
-[[vk::binding(1, 0)]] StructuredBuffer<uint2> lobes;
-[[vk::binding(2, 0)]] RWStructuredBuffer<float> acceptance_sum;
+[[vk::binding(0, 0)]] StructuredBuffer<uint4> gbuffer : register(t0, space0);  // Vulkan; D3D12
+[[vk::binding(1, 0)]] StructuredBuffer<uint2> lobes : register(t1, space0);
+[[vk::binding(2, 0)]] RWStructuredBuffer<float> acceptance_sum : register(u0, space0);
 
 // 112 bytes; viewport_width/height give the image size. (ConstantBuffer<T>: a plain
 // `[[vk::push_constant]] Push pc;` would land in the $Global uniform buffer. The wrapper struct

@@ -1,6 +1,6 @@
 // Uses of bridge.h: every bridge function, called directly.
 {
-    PdfsimBridgeSurface s;
+    PdfsimBridgeSurface s = pdfsim_test_surface_default();
     pdfsim_int2 px = pdfsim_int2(pdfsim_int(T_U(18)), pdfsim_int(T_U(19)));
     acc_u += pdfsim_bridge_load_surface(px, T_U(20) != 0u, s) ? 1u : 0u;
     PdfsimSurfaceInfo info = pdfsim_bridge_surface_info(s);
@@ -11,8 +11,8 @@
     acc_f += info.linear_depth + pdf + pdfsim_bridge_target(s, id, uv, false);
     acc_f += pdfsim_bridge_sample_vector(s, id, uv, true).z;
     acc_u += pdfsim_bridge_visible(s, id, uv) ? 4u : 0u;
-    PdfsimReservoir r;
-    PdfsimLobeState l;
+    PdfsimReservoir r = pdfsim_reservoir_empty();
+    PdfsimLobeState l = pdfsim_lobe_state_reset();
     acc_u += pdfsim_bridge_load_reservoir(px, r) ? 8u : 0u;
     acc_u += pdfsim_bridge_load_lobe_state(px, l) ? 16u : 0u;
     acc_f += r.W + l.count;

@@ -4,7 +4,7 @@
     p.frame_index = T_U(29);
     p.viewport_width = 16u;
     p.viewport_height = 16u;
-    PdfsimBridgeSurface s;
+    PdfsimBridgeSurface s = pdfsim_test_surface_default();
     pdfsim_uint2 px = pdfsim_uint2(T_U(30), T_U(31));
     pdfsim_bridge_load_surface(pdfsim_int2(px), false, s);
     PdfsimReservoir c = pdfsim_reservoir_empty();

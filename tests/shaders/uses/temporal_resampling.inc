@@ -2,8 +2,8 @@
 {
     PdfsimParams p = pdfsim_params_default();
     p.frame_index = T_U(24);
-    PdfsimBridgeSurface s;
-    PdfsimBridgeSurface sp;
+    PdfsimBridgeSurface s = pdfsim_test_surface_default();
+    PdfsimBridgeSurface sp = pdfsim_test_surface_default();
     pdfsim_uint2 px = pdfsim_uint2(T_U(25), T_U(26));
     pdfsim_bridge_load_surface(pdfsim_int2(px), false, s);
     pdfsim_bridge_load_surface(pdfsim_int2(px), true, sp);
