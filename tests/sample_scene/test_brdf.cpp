@@ -133,6 +133,17 @@ TEST_CASE("Smith Lambda and G2 against hand-derived values", "[brdf]")
 
 TEST_CASE("Schlick Fresnel end points", "[brdf]")
 {
+    // F90 = saturate(50 F0): F0 = 0 reflects nothing, F0 = 0.01 half at grazing.
+    CHECK(glm::length(scene_fresnel_schlick(glm::vec3(0.0f), 0.0f)) == 0.0f);
+    CHECK(scene_fresnel_schlick(glm::vec3(0.01f), 0.0f).x == Approx(0.5f));
+    // f0 = 0, metallic = 0: exactly Lambertian, base cos / pi, at every angle and roughness.
+    const SceneShadingMaterial lambert = make_material(glm::vec3(0.3f, 0.6f, 0.9f), 0.2f, 0.0f, 0.0f);
+    for (double tv : {0.0, 0.7, 1.5})
+        for (double tl : {0.1, 0.9, 1.4})
+        {
+            const glm::vec3 fc = scene_brdf_cos(lambert, glm::vec3(0, 0, 1), from_angles(tv, 0.3), from_angles(tl, 2.0));
+            CHECK(fc.y == Approx(0.6 * std::cos(tl) / kPi).epsilon(1e-5));
+        }
     const glm::vec3 f0(0.04f, 0.5f, 1.0f);
     const glm::vec3 a = scene_fresnel_schlick(f0, 1.0f);
     const glm::vec3 b = scene_fresnel_schlick(f0, 0.0f);
@@ -165,9 +176,11 @@ TEST_CASE("BRDF reciprocity and the diffuse term", "[brdf]")
         SceneShadingMaterial lit = black;
         lit.base_color = m.base_color;
         const glm::vec3 diff = scene_brdf_cos(lit, n, v, l) - scene_brdf_cos(black, n, v, l);
-        // (1 - F(n.l)) (1 - F(n.v)) base cos_l / pi, with Schlick's F of the dielectric F0 written out.
-        const double Fl = double(m.f0) + (1.0 - double(m.f0)) * std::pow(1.0 - double(l.z), 5.0);
-        const double Fv = double(m.f0) + (1.0 - double(m.f0)) * std::pow(1.0 - double(v.z), 5.0);
+        // (1 - F(n.l)) (1 - F(n.v)) base cos_l / pi, with Schlick's F of the dielectric F0 written out
+        // (F90 = min(1, 50 F0)).
+        const double f90 = std::min(1.0, 50.0 * double(m.f0));
+        const double Fl = double(m.f0) + (f90 - double(m.f0)) * std::pow(1.0 - double(l.z), 5.0);
+        const double Fv = double(m.f0) + (f90 - double(m.f0)) * std::pow(1.0 - double(v.z), 5.0);
         for (int c = 0; c < 3; ++c)
             REQUIRE(diff[c] == Approx((1.0 - Fl) * (1.0 - Fv) * m.base_color[c] * l.z / kPi).margin(2e-6));
     }

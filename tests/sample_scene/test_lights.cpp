@@ -174,6 +174,31 @@ TEST_CASE("VPLs sum to the rectangle's closed-form irradiance", "[lights]")
         CHECK(e_vpl == Approx(e_r).epsilon(1e-3));
         CHECK(worst < 1e-4);
     }
+    // The built-in contact scene at its 1M VPLs: the discretization is within 1e-5 of the closed form.
+    {
+        Scene contact;
+        std::string error;
+        REQUIRE(load_scene(resolve_scene_path("contact"), contact, error));
+        REQUIRE(contact.vpl_count == 1000000u);
+        const SceneStaticData cs = build_static_data(contact);
+        const SceneFrameData cf = build_frame_data(contact, 0);
+        for (const glm::dvec3& p : {glm::dvec3(0.5, 0, 1.0), glm::dvec3(-1.5, 0, 1.2), glm::dvec3(2.0, 0, -1.0)})
+            for (const SceneRectLight& l : cf.lights)
+            {
+                const glm::dvec3 ln = glm::normalize(glm::cross(glm::dvec3(l.edge_u), glm::dvec3(l.edge_v)));
+                double e = 0.0;
+                for (uint32_t i = l.vpls.x; i < l.vpls.x + l.vpls.y; ++i)
+                {
+                    const glm::dvec3 d = glm::dvec3(scene_vpl_position(l, cs.vpls[i], false)) - p;
+                    const double d2 = glm::dot(d, d);
+                    const glm::dvec3 w = d / std::sqrt(d2);
+                    e += std::max(0.0, w.y) * std::max(0.0, -glm::dot(ln, w)) / d2 * (double(l.corner.w) / l.vpls.y);
+                }
+                const double ref = rect_light_irradiance(p, glm::dvec3(0, 1, 0), glm::dvec3(l.corner), glm::dvec3(l.edge_u), glm::dvec3(l.edge_v), 1.0);
+                INFO("contact, point " << p.x << " " << p.z << ", " << l.vpls.y << " VPLs: relative error " << e / ref - 1.0);
+                CHECK(e == Approx(ref).epsilon(1e-5));
+            }
+    }
     // Behind the light and below the horizon: nothing.
     const glm::vec3 above(0.3f, 5.0f, -0.2f);
     double behind = 0.0;

@@ -4,8 +4,8 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace vgb {
 
@@ -24,6 +24,13 @@ std::string resolve_scene_path(const std::string& name_or_path)
 }
 
 namespace {
+
+// The VPL count actually used: at least one per light, at most kMaxVplCount.
+uint32_t scene_vpl_count(const Scene& scene)
+{
+    const uint32_t lights = uint32_t(std::min<size_t>(scene.lights.size(), kMaxVplCount));
+    return std::max(lights, std::min(scene.vpl_count, kMaxVplCount));
+}
 
 // A light's rectangle in world space: corner, edge_u (local +x), edge_v (local +z), so
 // cross(edge_u, edge_v) is the world image of local -y, the emitting side (scene.hpp).
@@ -73,7 +80,7 @@ SceneStaticData build_static_data(const Scene& scene)
     std::vector<double> areas;
     for (const RectLightDesc& l : scene.lights)
         areas.push_back(double(l.size.x) * double(l.size.y));  // lights take no scale
-    const std::vector<uint32_t> counts = vpl_counts_by_area(areas, scene.vpl_count);
+    const std::vector<uint32_t> counts = vpl_counts_by_area(areas, scene_vpl_count(scene));
     std::vector<double> power;
     for (size_t li = 0; li < scene.lights.size(); ++li)
     {
@@ -146,7 +153,7 @@ SceneFrameData build_frame_data(const Scene& scene, uint32_t frame)
         for (const RectLightDesc& l : scene.lights) a.push_back(double(l.size.x) * double(l.size.y));
         return a;
     }();
-    const std::vector<uint32_t> counts = vpl_counts_by_area(areas, scene.vpl_count);
+    const std::vector<uint32_t> counts = vpl_counts_by_area(areas, scene_vpl_count(scene));
     uint32_t first = 0;
     for (size_t li = 0; li < scene.lights.size(); ++li)
     {

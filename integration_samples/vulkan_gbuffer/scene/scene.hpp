@@ -18,6 +18,7 @@
 #ifndef VGB_SCENE_HPP
 #define VGB_SCENE_HPP
 
+#include "rect_irradiance.hpp"  // vgb::rect_light_irradiance(): the --reference test's closed form
 #include "scene_gpu.hpp"
 
 #include <cstdint>
@@ -184,6 +185,8 @@ bool scene_is_animated(const Scene& scene);
 // The camera at a time (keyframes interpolated).
 CameraPose camera_at(const Scene& scene, double time);
 
+// build_static_data uses scene.vpl_count clamped to [number of lights, kMaxVplCount] (a caller may
+// override the file's count, e.g. from the command line).
 SceneStaticData build_static_data(const Scene& scene);
 SceneFrameData build_frame_data(const Scene& scene, uint32_t frame);
 

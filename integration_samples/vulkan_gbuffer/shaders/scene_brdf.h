@@ -8,7 +8,8 @@
 //   - GGX / Trowbridge-Reitz distribution D (Walter et al. 2007, eq. 33);
 //   - Smith masking-shadowing, height-correlated form G2 = 1 / (1 + Lambda(v) + Lambda(l))
 //     (Heitz 2014, "Understanding the Masking-Shadowing Function", eq. 99), GGX Lambda (eq. 86);
-//   - Schlick Fresnel F = F0 + (1 - F0)(1 - v.h)^5 (Schlick 1994);
+//   - Schlick Fresnel F = F0 + (F90 - F0)(1 - v.h)^5, F90 = saturate(50 F0) (Schlick 1994; the F90
+//     factor as in Unreal Engine 4, so f0 = 0 and metallic = 0 is exactly Lambertian);
 //   - F0 = lerp(dielectric f0, base colour, metallic);
 //     diffuse = base colour (1 - metallic) (1 - F(n.l)) (1 - F(n.v)) / pi (what the interface
 //     transmits in and out; symmetric, as in Ashikhmin and Shirley 2000's coupled diffuse term);
@@ -79,13 +80,18 @@ PDFSIM_FUNC pdfsim_float scene_smith_g2(pdfsim_float alpha, pdfsim_float cos_v, 
     return 1.0f / (1.0f + scene_smith_lambda(alpha, cos_v) + scene_smith_lambda(alpha, cos_l));
 }
 
-// Schlick's Fresnel for cos_d = v.h = l.h.
+// Schlick's Fresnel F = F0 + (F90 - F0)(1 - c)^5 with F90 = saturate(50 F0) per channel: reflectances
+// below 2 % exist in no real material and are read as shadowing, as in Unreal Engine 4's F_Schlick
+// (Karis 2013, "Real Shading in Unreal Engine 4"). F90 = 1 for F0 >= 0.02 (Schlick 1994), and
+// F0 = 0 gives F = 0: a pure Lambertian surface (metallic 0, f0 0), which the renderer's reference
+// test compares with the closed form.
 PDFSIM_FUNC pdfsim_float3 scene_fresnel_schlick(pdfsim_float3 f0, pdfsim_float cos_d)
 {
     pdfsim_float m = 1.0f - pdfsim_saturate(cos_d);
     pdfsim_float m2 = m * m;
     pdfsim_float w = m2 * m2 * m;
-    return f0 + (pdfsim_float3(1.0f, 1.0f, 1.0f) - f0) * w;
+    pdfsim_float3 f90 = pdfsim_float3(pdfsim_saturate(50.0f * f0.x), pdfsim_saturate(50.0f * f0.y), pdfsim_saturate(50.0f * f0.z));
+    return f0 + (f90 - f0) * w;
 }
 
 // f(v, l) * max(0, n.l): the BRDF times the cosine at the surface (1 / sr), for unit n, v (towards
