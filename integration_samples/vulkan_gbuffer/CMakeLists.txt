@@ -14,28 +14,42 @@ set(_vgb_shader_targets "")
 # Every pass from both languages: compute.comp / compute.hlsl once per pass (VGB_PASS, passes.h),
 # gbuffer.glsl / gbuffer.hlsl once per stage. Outputs: spirv/<name>.<glsl|hlsl>.spv.
 set(_vgb_passes initial=1 temporal=2 spatial=3 shade=4 reference=5)
+# HLSL also through DXC where the build has it (scripts/install-deps.sh fetches it; the
+# compilers' CMake entry sets PDFSIM_HLSL_COMPILERS): --shader-lang dxc loads
+# spirv/<name>.hlsl.dxc-hv2021.spv.
+set(_vgb_hlsl_compilers GLSLANG)
+if("DXC" IN_LIST PDFSIM_HLSL_COMPILERS)
+    list(APPEND _vgb_hlsl_compilers DXC)
+endif()
+set(VGB_HAVE_DXC OFF)
+if("DXC" IN_LIST _vgb_hlsl_compilers)
+    set(VGB_HAVE_DXC ON)
+endif()
+set(VGB_HAVE_DXC ${VGB_HAVE_DXC} PARENT_SCOPE)
 foreach(_lang GLSL HLSL)
     string(TOLOWER "${_lang}" _l)
     if(_lang STREQUAL "GLSL")
         set(_compute compute.comp)
         set(_raster gbuffer.glsl)
+        set(_compilers "")
     else()
         set(_compute compute.hlsl)
         set(_raster gbuffer.hlsl)
+        set(_compilers COMPILERS ${_vgb_hlsl_compilers})
     endif()
     foreach(_p IN LISTS _vgb_passes)
         string(REPLACE "=" ";" _pv "${_p}")
         list(GET _pv 0 _name)
         list(GET _pv 1 _id)
         pdfsim_add_shader(vgb_${_name}_${_l} SOURCE "shaders/${_compute}" LANG ${_lang} STAGE comp
-            DEFINES VGB_PASS=${_id} INCLUDE_DIRS "${_vgb_shader_dir}"
+            DEFINES VGB_PASS=${_id} INCLUDE_DIRS "${_vgb_shader_dir}" ${_compilers}
             OUTPUT "${_vgb_spirv_dir}/${_name}.${_l}.spv")
         list(APPEND _vgb_shader_targets vgb_${_name}_${_l})
     endforeach()
     pdfsim_add_shader(vgb_gbuffer_vert_${_l} SOURCE "shaders/${_raster}" LANG ${_lang} STAGE vert
-        DEFINES VGB_VERTEX=1 INCLUDE_DIRS "${_vgb_shader_dir}" OUTPUT "${_vgb_spirv_dir}/gbuffer_vert.${_l}.spv")
+        DEFINES VGB_VERTEX=1 INCLUDE_DIRS "${_vgb_shader_dir}" ${_compilers} OUTPUT "${_vgb_spirv_dir}/gbuffer_vert.${_l}.spv")
     pdfsim_add_shader(vgb_gbuffer_frag_${_l} SOURCE "shaders/${_raster}" LANG ${_lang} STAGE frag
-        DEFINES VGB_FRAGMENT=1 INCLUDE_DIRS "${_vgb_shader_dir}" OUTPUT "${_vgb_spirv_dir}/gbuffer_frag.${_l}.spv")
+        DEFINES VGB_FRAGMENT=1 INCLUDE_DIRS "${_vgb_shader_dir}" ${_compilers} OUTPUT "${_vgb_spirv_dir}/gbuffer_frag.${_l}.spv")
     list(APPEND _vgb_shader_targets vgb_gbuffer_vert_${_l} vgb_gbuffer_frag_${_l})
 endforeach()
 
@@ -54,3 +68,8 @@ target_compile_options(pdfsim_vulkan_gbuffer PRIVATE "$<$<CXX_COMPILER_ID:GNU,Cl
 # The sample finds its SPIR-V here (or in $PDFSIM_VGB_SPIRV_DIR).
 target_compile_definitions(pdfsim_vulkan_gbuffer PRIVATE "VGB_SPIRV_DIR=\"${_vgb_spirv_dir}\"")
 add_dependencies(pdfsim_vulkan_gbuffer ${_vgb_shader_targets})
+
+# The demo's and the tests' image comparison (SMAPE against a reference, side-by-side PNG).
+add_executable(pdfsim_vgb_compare compare.cpp outputs.cpp)
+target_include_directories(pdfsim_vgb_compare PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(pdfsim_vgb_compare PRIVATE OpenEXR::OpenEXR PNG::PNG pdfsim_warnings)

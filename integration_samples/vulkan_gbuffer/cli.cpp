@@ -31,7 +31,7 @@ const char* usage_text() {
            "  --out DIR             output folder; default ./pdfsim_vgb_out\n"
            "  --reference           render the converged reference (full visibility, no reuse)\n"
            "  --reference-samples N light samples per pixel for --reference 1..1048576; default 1024\n"
-           "  --shader-lang L       glsl|hlsl; default glsl\n"
+           "  --shader-lang L       glsl|hlsl|dxc: GLSL, HLSL through glslang, HLSL through DXC (builds with DXC); default glsl\n"
            "  --validate            Khronos validation + synchronization validation\n"
            "  --device D            physical device index or name substring\n"
            "  --export DIR          write the scene (PLY + JSON) as the sample sees it at the last frame\n"
@@ -103,7 +103,7 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--out") o.out = value();
         else if (a == "--reference") o.reference = true;
         else if (a == "--reference-samples") o.reference_samples = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
-        else if (a == "--shader-lang") o.shader_lang = one_of(a, value(), {"glsl", "hlsl"});
+        else if (a == "--shader-lang") o.shader_lang = one_of(a, value(), {"glsl", "hlsl", "dxc"});
         else if (a == "--validate") o.validate = true;
         else if (a == "--device") o.device = value();
         else if (a == "--export") o.export_dir = value();

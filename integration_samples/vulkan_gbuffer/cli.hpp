@@ -33,7 +33,7 @@ struct Options {
     std::string out = "pdfsim_vgb_out";  // output folder, relative to the working directory
     bool reference = false;            // render the converged reference instead of ReSTIR
     uint32_t reference_samples = 1024; // light samples per pixel of --reference
-    std::string shader_lang = "glsl";  // glsl|hlsl (HLSL compiled by glslang)
+    std::string shader_lang = "glsl";  // glsl|hlsl|dxc (HLSL through glslang or DXC)
     bool validate = false;             // Khronos validation + synchronization validation
     std::string device;                // index or name substring; "" = first suitable device
     std::string export_dir;            // --export DIR: write the scene as seen at the last frame

@@ -174,7 +174,8 @@ VkShaderModule Renderer::load_module(const std::string& name) {
     std::ifstream f(path, std::ios::binary);
     std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     if (!f.good() && !f.eof()) throw VulkanError("cannot read " + path);
-    if (bytes.empty() || bytes.size() % 4 != 0) throw VulkanError("missing or malformed SPIR-V " + path + " (build the sample's shaders)");
+    if (bytes.empty() || bytes.size() % 4 != 0) throw VulkanError("missing or malformed SPIR-V " + path +
+                          " (build the sample's shaders; --shader-lang dxc needs a build with DXC, scripts/install-deps.sh)");
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     ci.codeSize = bytes.size();
     ci.pCode = reinterpret_cast<const uint32_t*>(bytes.data());

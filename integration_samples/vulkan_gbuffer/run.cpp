@@ -123,7 +123,8 @@ int run(const Options& o) {
     // ---- Vulkan -----------------------------------------------------------------------------------
     Context ctx(ContextOptions{o.validate, o.device});
     std::printf("device: %s (driver %s), shaders: %s\n", ctx.props.deviceName, ctx.driver.c_str(), o.shader_lang.c_str());
-    Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang});
+    // SPIR-V file names: spirv/<pass>.glsl.spv, .hlsl.spv (glslang) and .hlsl.dxc-hv2021.spv (DXC).
+    Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang == "dxc" ? "hlsl.dxc-hv2021" : o.shader_lang});
     renderer.upload_static(static_data);
 
     VgbFrameConstants c{};
@@ -198,6 +199,12 @@ int run(const Options& o) {
         write_png((out / (name + ".png")).string(), im, exposure);
         written.push_back(name);
     };
+    {
+        // The primary hits every image was rendered at: world position (m) and linear depth in a.
+        ImageRGBA pos = plane_image(gbuf, w, h, 0);
+        write_exr((out / "position.exr").string(), pos);
+        written.push_back("position");
+    }
     size_t non_finite = 0;
     ImageRGBA beauty;
     if (o.reference) {

@@ -1,0 +1,35 @@
+# tests/sample_vulkan: the Vulkan G-buffer sample (integration_samples/vulkan_gbuffer) run as a
+# subprocess at small sizes (64x48 .. 128x96, a few frames, a few thousand VPLs) on lavapipe:
+#   sample_vulkan_cli_tests   bad input exits 2 naming the option or field (no GPU work)   label cpu
+#   sample_vulkan_tests       scenes x methods under validation, determinism, GLSL = HLSL,
+#                             reference vs closed form and its convergence, contact-shadow
+#                             behaviour of the heuristics, bias correction                label gpu
+if(NOT TARGET pdfsim_vulkan_gbuffer)
+    return()
+endif()
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+
+set(_vgb_dir "${PROJECT_SOURCE_DIR}/integration_samples/vulkan_gbuffer")
+add_library(sample_vulkan_support STATIC sample_vulkan_support.cpp "${_vgb_dir}/outputs.cpp")
+target_include_directories(sample_vulkan_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${_vgb_dir}")
+target_link_libraries(sample_vulkan_support PUBLIC OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json PRIVATE pdfsim_warnings)
+target_compile_definitions(sample_vulkan_support PRIVATE
+    "VGB_SAMPLE_EXE=\"$<TARGET_FILE:pdfsim_vulkan_gbuffer>\""
+    "VGB_TEST_SCENES=\"${CMAKE_CURRENT_SOURCE_DIR}/scenes\""
+    "VGB_TEST_OUT=\"${CMAKE_CURRENT_BINARY_DIR}/runs\"")
+
+pdfsim_add_catch_test(sample_vulkan_cli_tests LABEL cpu SOURCES test_cli.cpp LIBS sample_vulkan_support)
+if(TARGET sample_vulkan_cli_tests)
+    add_dependencies(sample_vulkan_cli_tests pdfsim_vulkan_gbuffer)
+endif()
+pdfsim_add_catch_test(sample_vulkan_tests LABEL gpu
+    SOURCES test_scenes_methods.cpp test_determinism.cpp test_reference.cpp test_behaviour.cpp
+    LIBS sample_vulkan_support vgb_scene)
+if(TARGET sample_vulkan_tests)
+    add_dependencies(sample_vulkan_tests pdfsim_vulkan_gbuffer)
+    if(VGB_HAVE_DXC)
+        target_compile_definitions(sample_vulkan_tests PRIVATE VGB_HAVE_DXC=1)  # the sample's HLSL was also built by DXC
+    endif()
+endif()

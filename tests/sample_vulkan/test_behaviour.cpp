@@ -1,0 +1,134 @@
+// test_behaviour.cpp - what the heuristics are for, on the `contact` scene (96 x 64, 16 frames so
+// the lobe estimates settle, 16384 VPLs), against the converged reference at the same primary hits:
+//  - 1 ray per pixel (visibility reuse, no final ray): geometric reuse leaks light into the
+//    contact shadows; the hybrid's error there is lower, on each of 3 seeds and on their mean by
+//    more than 3 standard errors of the per-seed difference;
+//  - 2 rays per pixel under 1/M: the final ray darkens them instead; the hybrid darkens less;
+//  - pairwise MIS with the SDK's visibility-aware bias correction and visibility reuse is
+//    unbiased: over the shadow pixels and over the whole image the mean of several seeds lies
+//    within 4 standard errors of the reference.
+// Shadow pixels: reference luminance above 0 and below half the mean over lit pixels.
+#include "sample_vulkan_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+using namespace vgb_test;
+
+namespace {
+
+const char* kScene = "--scene contact --width 96 --height 64 --frames 16 --warmup 1 --vpls 16384";
+
+struct Reference {
+    vgb::ImageRGBA image;
+    std::vector<size_t> shadow;
+};
+
+const Reference& reference() {
+    static Reference ref = [] {
+        Reference r;
+        const std::string out = fresh_dir("behaviour_reference");
+        RunResult run = run_sample(std::string(kScene) + " --reference --reference-samples 1024 --out '" + out + "'");
+        INFO(run.output);
+        REQUIRE(run.status == 0);
+        r.image = read_image(out, "reference");
+        double lit = 0;
+        size_t n_lit = 0, n = size_t(r.image.width) * r.image.height;
+        for (size_t i = 0; i < n; ++i)
+            if (luminance(r.image, i) > 0) lit += luminance(r.image, i), ++n_lit;
+        lit /= double(n_lit);
+        for (size_t i = 0; i < n; ++i)
+            if (luminance(r.image, i) > 0 && luminance(r.image, i) < 0.5 * lit) r.shadow.push_back(i);
+        return r;
+    }();
+    return ref;
+}
+
+struct Errors {
+    double abs_error = 0;  // mean |L - L_ref| over the shadow pixels, relative to the mean L_ref there
+    double bias = 0;       // mean (L - L_ref) over the shadow pixels, relative (negative = darker)
+    double image_mean = 0; // mean L over the whole image
+};
+
+Errors render(const std::string& args, uint32_t seed) {
+    const std::string out = fresh_dir("behaviour");
+    RunResult run = run_sample(std::string(kScene) + " " + args + " --seed " + std::to_string(seed) + " --out '" + out + "'");
+    INFO(run.output);
+    REQUIRE(run.status == 0);
+    vgb::ImageRGBA im = read_image(out, "beauty");
+    const Reference& ref = reference();
+    Errors e;
+    double ref_sum = 0;
+    for (size_t i : ref.shadow) {
+        double d = luminance(im, i) - luminance(ref.image, i);
+        e.abs_error += std::fabs(d);
+        e.bias += d;
+        ref_sum += luminance(ref.image, i);
+    }
+    e.abs_error /= ref_sum;
+    e.bias /= ref_sum;
+    for (size_t i = 0; i < size_t(im.width) * im.height; ++i) e.image_mean += luminance(im, i);
+    e.image_mean /= double(size_t(im.width) * im.height);
+    return e;
+}
+
+double mean(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / double(v.size());
+}
+double standard_error(const std::vector<double>& v) {
+    double m = mean(v), s = 0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / double(v.size() - 1) / double(v.size()));
+}
+
+}  // namespace
+
+TEST_CASE("sample_vulkan: contact at 1 rpp - the hybrid leaks less light into the contact shadows than geometric",
+          "[sample_vulkan][gpu]") {
+    REQUIRE(reference().shadow.size() > 50);
+    std::vector<double> diff;
+    for (uint32_t seed : {11u, 12u, 13u}) {
+        Errors g = render("--method geometric --rpp 1", seed), h = render("--method hybrid --rpp 1", seed);
+        INFO("seed " << seed << ": shadow error geometric " << g.abs_error << " (bias " << g.bias << "), hybrid " << h.abs_error
+                     << " (bias " << h.bias << ")");
+        CHECK(h.abs_error < g.abs_error);
+        diff.push_back(g.abs_error - h.abs_error);
+    }
+    INFO("mean improvement " << mean(diff) << " +- " << standard_error(diff));
+    CHECK(mean(diff) > 3.0 * standard_error(diff));
+}
+
+TEST_CASE("sample_vulkan: contact at 2 rpp under 1/M - the hybrid darkens the contact shadows less", "[sample_vulkan][gpu]") {
+    REQUIRE(reference().shadow.size() > 50);
+    std::vector<double> diff;
+    for (uint32_t seed : {21u, 22u, 23u}) {
+        Errors g = render("--method geometric --rpp 2", seed), h = render("--method hybrid --rpp 2", seed);
+        INFO("seed " << seed << ": shadow bias geometric " << g.bias << ", hybrid " << h.bias);
+        CHECK(g.bias < 0.0);  // the darkening exists
+        CHECK(std::fabs(h.bias) < std::fabs(g.bias));
+        diff.push_back(std::fabs(g.bias) - std::fabs(h.bias));
+    }
+    CHECK(mean(diff) > 3.0 * standard_error(diff));
+}
+
+TEST_CASE("sample_vulkan: pairwise MIS with visibility-aware bias correction is unbiased on contact", "[sample_vulkan][gpu]") {
+    REQUIRE(reference().shadow.size() > 50);
+    std::vector<double> bias, image;
+    double ref_mean = 0;
+    const vgb::ImageRGBA& ref = reference().image;
+    for (size_t i = 0; i < size_t(ref.width) * ref.height; ++i) ref_mean += luminance(ref, i);
+    ref_mean /= double(size_t(ref.width) * ref.height);
+    for (uint32_t seed : {31u, 32u, 33u, 34u}) {
+        Errors e = render("--method hybrid --rpp 1 --normalization pairwise_soft --bias-correction ray_traced", seed);
+        bias.push_back(e.bias);
+        image.push_back(e.image_mean / ref_mean - 1.0);
+    }
+    INFO("shadow bias " << mean(bias) << " +- " << standard_error(bias) << "; image bias " << mean(image) << " +- "
+                        << standard_error(image));
+    CHECK(std::fabs(mean(bias)) <= 4.0 * standard_error(bias) + 0.01);
+    CHECK(std::fabs(mean(image)) <= 4.0 * standard_error(image) + 0.005);
+}

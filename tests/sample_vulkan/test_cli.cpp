@@ -1,0 +1,41 @@
+// test_cli.cpp - bad input: every bad command line and scene file exits 2 with a message that
+// names the option or the field (before any Vulkan work, so these run without a GPU).
+#include "sample_vulkan_support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace vgb_test;
+
+TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the problem", "[sample_vulkan]") {
+    const std::string out = fresh_dir("bad_input");
+    struct Case {
+        std::string args, needle;
+    };
+    const Case cases[] = {
+        {"--bogus", "--bogus"},
+        {"--method fastest", "--method"},
+        {"--normalization none", "--normalization"},
+        {"--width -5", "--width"},
+        {"--height 0", "--height"},
+        {"--rpp 7", "--rpp"},
+        {"--rpp 1.3", "--rpp"},
+        {"--frames 0", "--frames"},
+        {"--seed x", "--seed"},
+        {"--candidates 65", "--candidates"},
+        {"--shader-lang metal", "--shader-lang"},
+        {"--width 64 --height", "--height"},
+        {"--scene '" + test_scene("malformed") + "'", "not valid JSON"},
+        {"--scene '" + test_scene("out_of_range") + "'", "objects[0].radius"},
+        {"--scene no_such_scene", "no_such_scene"},
+    };
+    for (const Case& c : cases) {
+        INFO("args: " << c.args);
+        RunResult r = run_sample("--out '" + out + "' " + c.args);
+        INFO("output: " << r.output);
+        CHECK(r.status == 2);
+        CHECK(r.output.find(c.needle) != std::string::npos);
+    }
+    RunResult help = run_sample("--help");
+    CHECK(help.status == 0);
+    CHECK(help.output.find("--rpp") != std::string::npos);
+}

@@ -1,0 +1,74 @@
+// test_determinism.cpp - the same seed gives bit-identical images on two runs (another seed does
+// not); the HLSL build gives the GLSL build's image within a stated tolerance; the rays per pixel
+// printed match the --rpp asked.
+#include "sample_vulkan_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace vgb_test;
+
+namespace {
+const char* kArgs = "--scene contact --width 64 --height 48 --frames 3 --warmup 1 --vpls 16384 --method hybrid";
+
+vgb::ImageRGBA render(const std::string& name, const std::string& extra) {
+    const std::string out = fresh_dir(name);
+    RunResult r = run_sample(std::string(kArgs) + " " + extra + " --out '" + out + "'");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    return read_image(out, "beauty");
+}
+}  // namespace
+
+TEST_CASE("sample_vulkan: same seed, bit-identical images; another seed differs", "[sample_vulkan][gpu]") {
+    vgb::ImageRGBA a = render("seed3_a", "--seed 3"), b = render("seed3_b", "--seed 3"), c = render("seed4", "--seed 4");
+    REQUIRE(a.rgba.size() == b.rgba.size());
+    CHECK(a.rgba == b.rgba);
+    CHECK(a.rgba != c.rgba);
+}
+
+namespace {
+void check_agree(const vgb::ImageRGBA& g, const vgb::ImageRGBA& h) {
+    REQUIRE(g.rgba.size() == h.rgba.size());
+    // Both front ends compile the same portable text, so the images should agree to rounding; a
+    // last-bit difference can flip one reservoir's pick, which changes that pixel (and, through
+    // reuse, a few others) by O(1). Stated tolerance: at most 2 % of the pixels differ by more
+    // than 1e-3 relative, and the mean luminance agrees within 0.5 %.
+    size_t n = size_t(g.width) * g.height, differ = 0;
+    double sg = 0, sh = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double lg = luminance(g, i), lh = luminance(h, i);
+        sg += lg;
+        sh += lh;
+        if (std::fabs(lg - lh) > 1e-3 * std::max(std::fabs(lg), 1e-3)) ++differ;
+    }
+    INFO("pixels differing: " << differ << " of " << n << ", mean luminance glsl " << sg / n << " hlsl " << sh / n);
+    CHECK(double(differ) <= 0.02 * double(n));
+    CHECK(std::fabs(sg - sh) <= 0.005 * sg);
+}
+}  // namespace
+
+TEST_CASE("sample_vulkan: the HLSL builds (glslang, DXC) give the GLSL build's image", "[sample_vulkan][gpu]") {
+    vgb::ImageRGBA g = render("lang_glsl", "--seed 5 --shader-lang glsl");
+    check_agree(g, render("lang_hlsl", "--seed 5 --shader-lang hlsl"));
+#ifdef VGB_HAVE_DXC
+    check_agree(g, render("lang_dxc", "--seed 5 --shader-lang dxc"));
+#endif
+}
+
+TEST_CASE("sample_vulkan: rays per pixel traced follow --rpp", "[sample_vulkan][gpu]") {
+    // Each surface pixel with a sample traces the visibility-reuse ray, and the final ray on the
+    // 2x2 rotating mask for (rpp - 1) of the pixels; pixels without any light sample trace none.
+    for (const char* rpp : {"1", "1.5", "2"}) {
+        const std::string out = fresh_dir(std::string("rpp_") + rpp);
+        RunResult r = run_sample(std::string(kArgs) + " --rpp " + rpp + " --out '" + out + "'");
+        INFO(r.output);
+        REQUIRE(r.status == 0);
+        double traced = read_record(out)["rpp_traced"].get<double>();
+        double asked = std::stod(rpp);
+        INFO("rpp " << rpp << " traced " << traced);
+        CHECK(traced <= asked + 1e-9);
+        CHECK(traced >= asked - 0.05);
+    }
+}

@@ -1,0 +1,51 @@
+// test_scenes_methods.cpp - every built-in scene x every method with the Khronos validation layer
+// and synchronization validation on: exit 0, zero validation messages, no NaN or Inf in any
+// output, a lit image; plus every normalization and bias-correction mode, the rpp modes and the
+// HLSL build once per scene. Small: 64 x 48 pixels, 3 frames, 4096 VPLs.
+#include "sample_vulkan_support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace vgb_test;
+
+namespace {
+
+void check_run(const std::string& scene, const std::string& args) {
+    const std::string out = fresh_dir("methods_" + scene);
+    INFO("scene " << scene << " " << args);
+    RunResult r = run_sample("--scene " + scene + " --validate --width 64 --height 48 --frames 3 --warmup 1 --vpls 4096 " + args +
+                             " --out '" + out + "'");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    nlohmann::json rec = read_record(out);
+    CHECK(rec["validation_messages"].get<int>() == 0);
+    CHECK(rec["non_finite_values"].get<int>() == 0);
+    for (const char* name : {"beauty", "lobe_axis", "sharpness", "acceptance", "rejected", "m"}) {
+        vgb::ImageRGBA im = read_image(out, name);
+        CHECK(vgb::count_non_finite(im) == 0);
+    }
+    vgb::ImageRGBA beauty = read_image(out, "beauty");
+    double sum = 0;
+    for (size_t i = 0; i < size_t(beauty.width) * beauty.height; ++i) sum += luminance(beauty, i);
+    CHECK(sum > 0.0);
+}
+
+void every_method(const std::string& scene) {
+    for (const char* m : {"none", "geometric", "material", "lin", "pdfsim", "hybrid"}) check_run(scene, std::string("--method ") + m);
+    check_run(scene, "--method hybrid --shader-lang hlsl");
+}
+
+}  // namespace
+
+TEST_CASE("sample_vulkan: contact x every method, validation on", "[sample_vulkan][gpu]") {
+    every_method("contact");
+    // Every normalization and bias-correction mode of the SDK, the rpp modes and the options.
+    check_run("contact", "--normalization pairwise");
+    check_run("contact", "--normalization pairwise_soft --bias-correction ray_traced");
+    check_run("contact", "--normalization pairwise --bias-correction ray_traced --shader-lang hlsl");
+    check_run("contact", "--rpp 1.5 --adaptive --writeback");
+    check_run("contact", "--rpp 2 --no-visibility-reuse --neighbors 2");
+}
+TEST_CASE("sample_vulkan: glossy x every method, validation on", "[sample_vulkan][gpu]") { every_method("glossy"); }
+TEST_CASE("sample_vulkan: materials x every method, validation on", "[sample_vulkan][gpu]") { every_method("materials"); }
+TEST_CASE("sample_vulkan: animated x every method, validation on", "[sample_vulkan][gpu]") { every_method("animated"); }
