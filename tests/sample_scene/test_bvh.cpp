@@ -171,6 +171,27 @@ TEST_CASE("BVH build: depth, leaf size, every triangle once, boxes contain their
     }
 }
 
+TEST_CASE("BVH build of degenerate input: identical and denormal-close triangles", "[bvh][adversarial]")
+{
+    Soup soup;
+    for (int i = 0; i < 300; ++i)
+    {
+        // 100 identical triangles, 100 whose centroids differ by denormals, 100 degenerate (points).
+        const float d = i < 100 ? 0.0f : (i < 200 ? float(i) * 1e-44f : 0.0f);
+        const glm::vec3 a(d, 0.0f, 0.0f);
+        if (i < 200) soup.add(a, a + glm::vec3(1, 0, 0), a + glm::vec3(0, 1, 0));
+        else soup.add(glm::vec3(2.0f), glm::vec3(2.0f), glm::vec3(2.0f));
+    }
+    BvhBuildStats st;
+    vgb_test::bind_bvh(soup.v0, soup.v1, soup.v2, &st);
+    CHECK(st.depth <= SCENE_BVH_MAX_DEPTH);
+    CHECK(st.max_leaf <= SCENE_BVH_MAX_LEAF);
+    CHECK(vgb_test::g_tris.size() == 300);
+    // Still correct: a ray through the shared triangle hits, one beside it does not.
+    CHECK(scene_bvh_any_hit(glm::vec3(0.2f, 0.2f, -1.0f), glm::vec3(0, 0, 2), 1.0f, SCENE_BVH_NO_TRIANGLE));
+    CHECK_FALSE(scene_bvh_any_hit(glm::vec3(0.8f, 0.8f, -1.0f), glm::vec3(0, 0, 2), 1.0f, SCENE_BVH_NO_TRIANGLE));
+}
+
 TEST_CASE("BVH any-hit equals brute force over every triangle, and the double-precision reference", "[bvh]")
 {
     std::vector<Soup> soups;

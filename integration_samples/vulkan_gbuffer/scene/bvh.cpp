@@ -68,10 +68,13 @@ struct Builder
         {
             Box bin_box[kBins];
             uint32_t bin_count[kBins] = {};
-            const float scale = float(kBins) / ext[axis];
+            // In double and clamped before the conversion: a tiny extent makes `scale` huge (or
+            // infinite), and converting an out-of-range float to int is undefined behaviour.
+            const double scale = double(kBins) / double(ext[axis]);
             auto bin_of = [&](uint32_t t) {
-                int b = int((centroid[t][axis] - cbox.lo[axis]) * scale);
-                return std::min(std::max(b, 0), kBins - 1);
+                const double b = (double(centroid[t][axis]) - double(cbox.lo[axis])) * scale;
+                if (!(b > 0.0)) return 0;
+                return b >= double(kBins - 1) ? kBins - 1 : int(b);
             };
             for (uint32_t i = begin; i < end; ++i)
             {
