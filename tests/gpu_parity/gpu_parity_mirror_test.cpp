@@ -110,3 +110,55 @@ TEST_CASE("gpu_parity: the C++ mirror evaluates every function on every row", "[
     }
     CHECK(disoccluded.size() == 2);
 }
+
+// The known-answer rows (parity_mirror.cpp, add_known_answers): closed forms and IEEE half bit
+// patterns computed on the host in double. The C++ mirror must meet them (the GPU builds are held
+// to the same rows in gpu_parity_test.cpp), and they cover the functions they are meant for.
+TEST_CASE("gpu_parity: the C++ mirror meets every known answer of the table", "[cpu]")
+{
+    const parity::Table t = parity::make_table();
+    const parity::Evaluation e = parity::evaluate_cpu(t, parity::make_scene());
+    std::set<uint32_t> functions;
+    for (const parity::KnownAnswer& k : t.known) {
+        functions.insert(k.function);
+        INFO(k.what);
+        CHECK(k.row < t.rows);
+        CHECK(e.kind[(size_t(k.function) * t.rows + k.row) * parity::out_words() + k.word] != parity::kNone);
+    }
+    for (uint32_t f : {19u, 20u, 47u, 49u, 52u, 54u, 55u, 56u, 57u, 59u}) {
+        INFO("function " << f << " has known answers");
+        CHECK(functions.count(f) == 1u);
+    }
+    const parity::KnownCheck k = parity::check_known_answers(t, e.out);
+    INFO(k.failures << " of " << k.checked << " known answers missed:\n" << k.text);
+    CHECK(k.checked >= 60u);
+    CHECK(k.failures == 0u);
+}
+
+// The comparison rule for S^beta words (compare(), power_bound in parity_mirror.cpp): in log space,
+// so it keeps its meaning at large beta. On the known-answer row S = 0.99999, beta = 1e5 (weight
+// e^-1.00001), a "GPU" result equal to the mirror's but with that word set to 0, to 0.8 or 1.25
+// times the weight must be a mismatch (the former rule, 1e-5 beta relative, accepted anything in
+// [0, 2 w]), while 1.05 times it (inside the propagated bound of 0.095 in log) must match.
+TEST_CASE("gpu_parity: S^beta words are compared in log space at any beta", "[cpu]")
+{
+    const parity::Table t = parity::make_table();
+    const parity::Evaluation e = parity::evaluate_cpu(t, parity::make_scene());
+    const parity::KnownAnswer* row = nullptr;
+    for (const parity::KnownAnswer& k : t.known)
+        if (k.function == 59u && k.beta == 1e5f) row = &k;
+    REQUIRE(row != nullptr);
+    const size_t at = (size_t(59) * t.rows + row->row) * parity::out_words() + row->word;
+    float w;
+    std::memcpy(&w, &e.out[at], 4);
+    REQUIRE(w > 0.3f);
+    REQUIRE(w < 0.4f);
+    for (float factor : {0.0f, 0.8f, 1.25f, 1.05f, 1.0f}) {
+        std::vector<uint32_t> gpu = e.out;
+        const float v = w * factor;
+        std::memcpy(&gpu[at], &v, 4);
+        const parity::Comparison c = parity::compare(t, e, gpu, 4);
+        INFO("weight " << w << " x " << factor << ": " << c.first_mismatches);
+        CHECK(c.per_function[59].mismatches == (factor == 0.0f || factor == 0.8f || factor == 1.25f ? 1u : 0u));
+    }
+}

@@ -123,6 +123,12 @@ void check_language(const char* language, const std::vector<std::string>& spv)
     write_report(language, std::string(language) + " vs C++", device, c);
     INFO("first mismatches:\n" << c.first_mismatches);
     CHECK(c.mismatches == 0);
+    // Known answers (closed forms and IEEE bit patterns computed on the host): agreement with the
+    // C++ mirror checks the compilers; these check the logic on the GPU too.
+    const parity::KnownCheck k = parity::check_known_answers(table(), gpu);
+    INFO(language << ": " << k.failures << " of " << k.checked << " known answers missed:\n" << k.text);
+    CHECK(k.checked > 0u);
+    CHECK(k.failures == 0u);
     CHECK(vk.validation_messages() == 0);
 }
 

@@ -185,6 +185,148 @@ std::string hexf(float v)
     return s.str();
 }
 
+// ---- known answers -------------------------------------------------------------------------------
+// Closed forms evaluated in double here, from formulas other than the ones the SDK evaluates (the
+// similarity and the product integral through sinh instead of A(k) = k / (1 - exp(-2k)), the mean
+// cosine through cosh / sinh), and IEEE 754 half-precision bit patterns. They check the logic, so
+// the GPU builds must meet them as well as agree with the C++ mirror (which meets them too).
+double sinhc(double x) { return x == 0.0 ? 1.0 : std::sinh(x) / x; }  // sinh(x) / x
+// S = (sinh(kd) / kd) / sqrt((sinh(2 ka) / (2 ka)) (sinh(2 kb) / (2 kb))), kd = |ka a + kb b|: the
+// normalized product integral of two vMF lobes written with C(k) = k / (4 pi sinh k) (sinh < 710).
+double similarity_sinh(glm::dvec3 a, double ka, glm::dvec3 b, double kb)
+{
+    const double kd = glm::length(ka * glm::normalize(a) + kb * glm::normalize(b));
+    return sinhc(kd) / std::sqrt(sinhc(2.0 * ka) * sinhc(2.0 * kb));
+}
+double normalization_sinh(double k) { return k == 0.0 ? 1.0 / (4.0 * 3.14159265358979323846) : 1.0 / (4.0 * 3.14159265358979323846 * sinhc(k)); }
+// Integral of V_a V_b = C(ka) C(kb) 4 pi sinh(kd) / kd.
+double product_integral_sinh(glm::dvec3 a, double ka, glm::dvec3 b, double kb)
+{
+    const double kd = glm::length(ka * glm::normalize(a) + kb * glm::normalize(b));
+    return normalization_sinh(ka) * normalization_sinh(kb) * 4.0 * 3.14159265358979323846 * sinhc(kd);
+}
+
+void add_known_answers(Table& t, Rng& r)
+{
+    auto row_with = [&](const std::string& label, auto&& fill) {
+        RowBuilder b = ordinary_row(r);
+        fill(b);
+        append(t, b, "known answer: " + label);
+        return t.rows - 1;
+    };
+    auto expect = [&](uint32_t row, uint32_t fn, double value, double rel, double abs, const std::string& what) {
+        KnownAnswer k;
+        k.row = row;
+        k.function = fn;
+        k.value = value;
+        k.rel = rel;
+        k.abs = abs;
+        k.what = what;
+        t.known.push_back(k);
+    };
+    auto expect_bits = [&](uint32_t row, uint32_t fn, uint32_t bits, const std::string& what) {
+        KnownAnswer k;
+        k.row = row;
+        k.function = fn;
+        k.bits = true;
+        k.expected_bits = bits;
+        k.what = what;
+        t.known.push_back(k);
+    };
+    // Float results of a few roundings: 4e-6 relative (about 32 ulps: exp/log on the GPU may take
+    // 3 + 2 |x| ulps, Vulkan's precision table) with a floor of 1e-7 for values of order 1.
+    const double kKnownRel = 4e-6, kKnownAbs = 1e-7;
+    auto lobe_pair = [&](glm::vec3 a, float ka, glm::vec3 b, float kb) {
+        return [=](RowBuilder& x) {
+            x.f[0] = a.x; x.f[1] = a.y; x.f[2] = a.z; x.f[3] = ka;
+            x.f[4] = b.x; x.f[5] = b.y; x.f[6] = b.z; x.f[7] = kb;
+        };
+    };
+    const glm::vec3 z(0.0f, 0.0f, 1.0f), x(1.0f, 0.0f, 0.0f), tilt(0.6f, 0.0f, 0.8f), nz(0.0f, 0.0f, -1.0f);
+    // Similarity (56), product integral (55), large-sharpness form (57) of known lobe pairs.
+    struct Pair { const char* name; glm::vec3 a; float ka; glm::vec3 b; float kb; };
+    const Pair pairs[] = {
+        {"identical lobes k = 10", z, 10.0f, z, 10.0f},
+        {"uniform vs k = 0.5", z, 0.0f, x, 0.5f},
+        {"uniform vs k = 2", z, 0.0f, x, 2.0f},
+        {"uniform vs k = 10", z, 0.0f, x, 10.0f},
+        {"uniform vs k = 100", z, 0.0f, x, 100.0f},
+        {"k 10 vs k 20, 36.87 deg", z, 10.0f, tilt, 20.0f},
+        {"k 5 vs k 5, opposite", z, 5.0f, nz, 5.0f},
+        {"k 40 vs k 40, 90 deg", z, 40.0f, x, 40.0f},
+    };
+    for (const Pair& p : pairs) {
+        const uint32_t row = row_with(p.name, lobe_pair(p.a, p.ka, p.b, p.kb));
+        const glm::dvec3 a(p.a), b(p.b);
+        const double S = similarity_sinh(a, p.ka, b, p.kb);
+        expect(row, 56, S, kKnownRel, kKnownAbs, std::string("pdfsim_vmf_similarity, ") + p.name);
+        expect(row, 55, product_integral_sinh(a, p.ka, b, p.kb), kKnownRel, 1e-12, std::string("pdfsim_vmf_product_integral, ") + p.name);
+        if (p.ka == 0.0f)  // uniform vs sharp: S = sqrt(tanh k / k) (the closed form of the sinh one)
+            expect(row, 56, std::sqrt(std::tanh(double(p.kb)) / double(p.kb)), kKnownRel, kKnownAbs,
+                   std::string("pdfsim_vmf_similarity = sqrt(tanh k / k), ") + p.name);
+        if (p.ka > 0.0f) {  // spherical Gaussian form: 2 sqrt(ka kb) / (ka + kb) exp(ka kb / (ka + kb) (cos - 1))
+            const double ka = p.ka, kb = p.kb, c = glm::dot(glm::normalize(a), glm::normalize(b));
+            expect(row, 57, 2.0 * std::sqrt(ka * kb) / (ka + kb) * std::exp(ka * kb / (ka + kb) * (c - 1.0)), kKnownRel, kKnownAbs,
+                   std::string("pdfsim_vmf_similarity_large_sharpness, ") + p.name);
+        }
+    }
+    // A(k) (47), C(k) (49), mean cosine coth k - 1/k (54) at k = f3.
+    for (float k : {0.0f, 1e-3f, 0.5f, 1.0f, 3.0f, 20.0f, 100.0f}) {
+        const uint32_t row = row_with("k = " + std::to_string(k), [=](RowBuilder& b) { b.f[3] = k; });
+        const double kd = k;
+        expect(row, 47, kd == 0.0 ? 0.5 : kd / (1.0 - std::exp(-2.0 * kd)), kKnownRel, 0.0, "pdfsim_vmf_a, k = " + std::to_string(k));
+        if (k <= 20.0f)
+            expect(row, 49, normalization_sinh(kd), kKnownRel, 0.0, "pdfsim_vmf_normalization, k = " + std::to_string(k));
+        expect(row, 54, kd == 0.0 ? 0.0 : std::cosh(kd) / std::sinh(kd) - 1.0 / kd, kKnownRel, kKnownAbs,
+               "pdfsim_vmf_mean_cosine, k = " + std::to_string(k));
+    }
+    // Banerjee fit k = r (3 - r^2) / (1 - r^2) (52) at r = f0; r = 1 gives the documented clamp 1e6.
+    for (float rr : {0.0f, 0.25f, 0.5f, 0.9f, 0.99f, 1.0f}) {
+        const uint32_t row = row_with("r = " + std::to_string(rr), [=](RowBuilder& b) { b.f[0] = rr; });
+        const double rd = rr;
+        expect(row, 52, rr == 1.0f ? 1e6 : rd * (3.0 - rd * rd) / (1.0 - rd * rd), rr > 0.95f ? 2e-5 : kKnownRel, 0.0,
+               "pdfsim_vmf_sharpness_from_mean_length, r = " + std::to_string(rr));
+    }
+    // IEEE half precision: float -> half (19, bits of f0) and half -> float (20, u0 & 0xffff).
+    struct ToHalf { float f; uint32_t h; };
+    for (const ToHalf& c : {ToHalf{1.0f, 0x3c00u}, ToHalf{-2.0f, 0xc000u}, ToHalf{65504.0f, 0x7bffu}, ToHalf{65520.0f, 0x7c00u},
+                            ToHalf{5.9604644775390625e-8f, 0x0001u}, ToHalf{6.103515625e-05f, 0x0400u}, ToHalf{1.0f / 3.0f, 0x3555u},
+                            ToHalf{0.1f, 0x2e66u}, ToHalf{1e-8f, 0x0000u}, ToHalf{-kInf, 0xfc00u}}) {
+        const uint32_t row = row_with("half of " + hexf(c.f), [=](RowBuilder& b) { b.f[0] = c.f; });
+        expect_bits(row, 19, c.h, "pdfsim_f32_to_f16(" + hexf(c.f) + ")");
+    }
+    struct FromHalf { uint32_t h; float f; };
+    for (const FromHalf& c : {FromHalf{0x3c00u, 1.0f}, FromHalf{0xc000u, -2.0f}, FromHalf{0x7bffu, 65504.0f},
+                              FromHalf{0x0001u, 5.9604644775390625e-8f}, FromHalf{0x03ffu, 6.0975551605224609375e-05f},
+                              FromHalf{0x0400u, 6.103515625e-05f}, FromHalf{0x3555u, 0.333251953125f}, FromHalf{0x7c00u, kInf},
+                              FromHalf{0x8000u, -0.0f}}) {
+        std::ostringstream label;
+        label << "half 0x" << std::hex << c.h;
+        const uint32_t row = row_with(label.str(), [=](RowBuilder& b) { b.u[0] = c.h | 0xabcd0000u; });  // high bits ignored
+        expect_bits(row, 20, fbits(c.f), "pdfsim_f16_to_f32(" + label.str() + ")");
+    }
+    // S^beta (59: s = f0, beta = f1, hard = u0 & 1, threshold f2): exp(beta log s) in double.
+    struct Power { float s, beta; bool hard; float thr; };
+    for (const Power& c : {Power{0.9f, 30.0f, false, 0.5f}, Power{0.5f, 2.0f, false, 0.5f}, Power{0.999f, 1e4f, false, 0.5f},
+                           Power{0.99999f, 1e5f, false, 0.5f}, Power{0.98f, 30.0f, true, 0.5f}, Power{0.97f, 30.0f, true, 0.5f}}) {
+        const uint32_t row = row_with("S^beta", [=](RowBuilder& b) {
+            b.f[0] = c.s;
+            b.f[1] = c.beta;
+            b.f[2] = c.thr;
+            b.u[0] = (b.u[0] & ~1u) | (c.hard ? 1u : 0u);
+        });
+        const double w = std::exp(double(c.beta) * std::log(double(c.s)));
+        std::ostringstream what;
+        what << "pdfsim_vmf_acceptance(" << c.s << ", beta " << c.beta << (c.hard ? ", hard)" : ")");
+        if (c.hard) {
+            expect_bits(row, 59, fbits(w > c.thr ? 1.0f : 0.0f), what.str());
+        } else {
+            expect(row, 59, w, 0.0, 1e-6, what.str());
+            t.known.back().beta = c.beta;
+        }
+    }
+}
+
 }  // namespace
 
 Table make_table()
@@ -237,6 +379,8 @@ Table make_table()
         s << "ordinary, all uint words 0x" << std::hex << w;
         append(t, b, s.str());
     }
+    // G. known-answer rows (add_known_answers): values every build must meet, not only agree on.
+    add_known_answers(t, r);
     // F. fill up to a whole number of workgroups with ordinary rows.
     int extra = 0;
     while (t.rows % PARITY_GROUP_SIZE != 0) append(t, ordinary_row(r), "ordinary fill #" + std::to_string(extra++));
@@ -311,15 +455,15 @@ bool atan2_defined(const uint32_t* row)
     return std::isfinite(x) && std::isfinite(y) && (x != 0.0f || y != 0.0f);
 }
 
-// S^beta: a difference of d ulps in S (or in log S) becomes beta d ulps in the result, so the
-// relative bound is scaled by beta (for beta > 1; the SDK's default is 30).
-float beta_condition(float beta) { return std::isfinite(beta) && beta > 1.0f ? beta : 1.0f; }
-float acceptance_condition(const uint32_t* row) { return beta_condition(rf(row, 1)); }        // case 59: beta f1
-float accept_similarity_condition(const uint32_t* row) { return beta_condition(rf(row, 17)); }  // case 76: beta f17
-float acceptance_dispatch_condition(const uint32_t* row)  // case 79: beta from parity_pick_beta
+// S^beta: the beta of the row (<= 0 or NaN means 1, as pdfsim_vmf_acceptance reads it), for the
+// log-space comparison (power_bound).
+float effective_beta(float beta) { return std::isfinite(beta) && beta > 0.0f ? beta : 1.0f; }
+float acceptance_beta(const uint32_t* row) { return effective_beta(rf(row, 1)); }        // case 59: beta f1
+float accept_similarity_beta(const uint32_t* row) { return effective_beta(rf(row, 17)); }  // case 76: beta f17
+float acceptance_dispatch_beta(const uint32_t* row)  // cases 79, 95: beta from parity_pick_beta
 {
     using namespace parity_cpu;
-    return beta_condition(parity_pick_beta((row[PARITY_ROW_FLOATS + 1] >> 6u) & 7u));
+    return effective_beta(parity_pick_beta((row[PARITY_ROW_FLOATS + 1] >> 6u) & 7u));
 }
 
 // pdfsim_prescale is an internal helper that its callers reach only with finite vectors.
@@ -398,7 +542,7 @@ const std::vector<FunctionInfo>& functions()
         {56, "pdfsim_vmf_similarity", "vmf", kRel, kUnitFloor, all_rows},
         {57, "pdfsim_vmf_similarity_large_sharpness", "vmf", kRel, kUnitFloor, all_rows},
         {58, "pdfsim_vmf_smooth", "vmf", kRel, kUnitFloor, all_rows},
-        {59, "pdfsim_vmf_acceptance", "vmf", kRel, kUnitFloor, all_rows, 0, acceptance_condition},
+        {59, "pdfsim_vmf_acceptance", "vmf", kRel, kUnitFloor, all_rows, 0, nullptr, acceptance_beta},
         {60, "pdfsim_vmf_sample", "vmf", kRel, kUnitFloor, all_rows},
         {61, "pdfsim_lobe_state_reset", "direction_estimator", kRel, kUnitFloor, all_rows},
         {62, "pdfsim_lobe_state_sanitize", "direction_estimator", kRel, kUnitFloor, all_rows},
@@ -415,10 +559,10 @@ const std::vector<FunctionInfo>& functions()
         {73, "pdfsim_accept_material", "heuristics", kRel, kUnitFloor, all_rows},
         {74, "pdfsim_accept_lin", "heuristics", kRel, kUnitFloor, all_rows},
         {75, "pdfsim_lobe_similarity", "heuristics", kRel, kUnitFloor, all_rows},
-        {76, "pdfsim_accept_similarity", "heuristics", kRel, kUnitFloor, all_rows, 0, accept_similarity_condition},
+        {76, "pdfsim_accept_similarity", "heuristics", kRel, kUnitFloor, all_rows, 0, nullptr, accept_similarity_beta},
         {77, "pdfsim_hybrid_factor", "heuristics", kRel, kUnitFloor, all_rows},
         {78, "pdfsim_accept_hybrid", "heuristics", kRel, kUnitFloor, all_rows},
-        {79, "pdfsim_acceptance (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, acceptance_dispatch_condition},
+        {79, "pdfsim_acceptance (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, nullptr, acceptance_dispatch_beta},
         {80, "pdfsim_spatial_offset (row radius)", "spatial helpers", kRel, kRelOnly, all_rows},
         {81, "pdfsim_spatial_offset (listed radii)", "spatial helpers", kRel, kRelOnly, all_rows},
         {82, "pdfsim_effective_confidence", "spatial helpers", kRel, kRelOnly, all_rows},
@@ -434,13 +578,29 @@ const std::vector<FunctionInfo>& functions()
         {92, "pdfsim_vmf_pair", "vmf", kRel, kRelOnly, all_rows},
         {93, "pdfsim_comparison_lobe", "heuristics", kRel, kUnitFloor, all_rows},
         {94, "pdfsim_comparison_similarity", "heuristics", kRel, kUnitFloor, all_rows},
-        {95, "pdfsim_acceptance_with_lobes (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, acceptance_dispatch_condition},
+        {95, "pdfsim_acceptance_with_lobes (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, nullptr, acceptance_dispatch_beta},
         {96, "pdfsim_heuristic_uses_lobes", "heuristics", kRel, kRelOnly, all_rows},
     };
     return list;
 }
 
 namespace {
+
+// The log-space bound for S^beta results w: |ln w_gpu - ln w_cpu| <= power_bound(beta, w_cpu).
+// Propagated from what float may do to log S: the GPU's log is within 2^-21 absolute on [0.5, 2]
+// and 3 ulps elsewhere, exp within 3 + 2 |x| ulps (Vulkan's precision table), and S itself is
+// computed to a few ulps; so log S is taken to within 2^-20 (1 + |log S|) and exp to
+// (6 + 4 |ln w|) 2^-23 (twice those), which gives, with beta |log S| = |ln w|,
+//     bound = 2^-20 (beta + |ln w|) + 2^-23 (6 + 4 |ln w|).
+// At beta = 30 that is 3e-5 in log (3e-5 relative) near w = 1; at beta = 1e5, 0.095 (a 10 % factor)
+// where the old rule (1e-5 beta relative) allowed anything in [0, 2 w], 0 included. Words whose
+// bound reaches 30 (a factor 1e13: beta so large that float cannot determine S^beta) are not
+// constrained; weights within the absolute floor (1e-6) of each other always match.
+double power_bound(double beta, double w_cpu)
+{
+    const double lw = w_cpu > 0.0 ? std::fabs(std::log(w_cpu)) : 0.0;
+    return 9.5367431640625e-07 * (beta + lw) + 1.1920928955078125e-07 * (6.0 + 4.0 * lw);
+}
 
 int64_t ordered(uint32_t bits)
 {
@@ -519,13 +679,24 @@ Comparison compare(const Table& table, const Evaluation& cpu, const std::vector<
                             const uint64_t ulp = static_cast<uint64_t>(std::llabs(ordered(cw) - ordered(gw)));
                             const double rel = double(fi.rel_tol) * (fi.condition ? std::max(1.0f, fi.condition(in)) : 1.0);
                             st.max_ulp = std::max(st.max_ulp, ulp);
-                            if (rel * std::fabs(double(a)) >= double(fi.abs_floor))
-                                st.max_rel = std::max(st.max_rel, diff / std::fabs(double(a)));
-                            else
-                                st.max_abs_small = std::max(st.max_abs_small, diff);
-                            ok = diff <= std::max(rel * std::fabs(double(a)), double(fi.abs_floor)) ||
-                                 (fi.max_ulp != 0 && ulp <= fi.max_ulp);
-                            why = "outside the tolerance";
+                            if (fi.power_beta) {
+                                // S^beta: in log space (power_bound); max_rel records |ln g - ln c|.
+                                const double bound = power_bound(double(fi.power_beta(in)), double(a));
+                                const bool both = a > 0.0f && g > 0.0f;
+                                const double dl = both ? std::fabs(std::log(double(g)) - std::log(double(a))) : 0.0;
+                                if (both) st.max_rel = std::max(st.max_rel, dl);
+                                else st.max_abs_small = std::max(st.max_abs_small, diff);
+                                ok = diff <= double(fi.abs_floor) || bound >= 30.0 || (both && dl <= bound);
+                                why = "outside the log-space bound of S^beta";
+                            } else {
+                                if (rel * std::fabs(double(a)) >= double(fi.abs_floor))
+                                    st.max_rel = std::max(st.max_rel, diff / std::fabs(double(a)));
+                                else
+                                    st.max_abs_small = std::max(st.max_abs_small, diff);
+                                ok = diff <= std::max(rel * std::fabs(double(a)), double(fi.abs_floor)) ||
+                                     (fi.max_ulp != 0 && ulp <= fi.max_ulp);
+                                why = "outside the tolerance";
+                            }
                         }
                     }
                 }
@@ -547,6 +718,37 @@ Comparison compare(const Table& table, const Evaluation& cpu, const std::vector<
     }
     c.first_mismatches = msg.str();
     return c;
+}
+
+KnownCheck check_known_answers(const Table& table, const std::vector<uint32_t>& out)
+{
+    KnownCheck k;
+    std::ostringstream msg;
+    for (const KnownAnswer& a : table.known) {
+        ++k.checked;
+        const size_t at = (size_t(a.function) * table.rows + a.row) * PARITY_OUT_WORDS + a.word;
+        if (at >= out.size()) throw std::out_of_range("known answer outside the output buffer");
+        const uint32_t got = out[at];
+        const float g = bits_f(got);
+        bool ok;
+        if (a.bits)
+            ok = got == a.expected_bits;
+        else if (a.beta > 0.0f)
+            ok = std::fabs(double(g) - a.value) <= a.abs ||
+                 (g > 0.0f && a.value > 0.0 && std::fabs(std::log(double(g)) - std::log(a.value)) <= power_bound(a.beta, a.value));
+        else
+            ok = std::isfinite(g) && std::fabs(double(g) - a.value) <= std::max(a.rel * std::fabs(a.value), a.abs);
+        if (ok) continue;
+        ++k.failures;
+        msg << a.what << " (function " << a.function << ", row " << a.row << ", word " << a.word << "): got " << hexf(g);
+        if (a.bits)
+            msg << ", expected bits 0x" << std::hex << a.expected_bits << std::dec << " (" << bits_f(a.expected_bits) << ")";
+        else
+            msg << ", expected " << std::setprecision(12) << a.value;
+        msg << "\n";
+    }
+    k.text = msg.str();
+    return k;
 }
 
 std::string report(const char* title, const Comparison& c)

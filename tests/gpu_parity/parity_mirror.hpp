@@ -20,11 +20,29 @@ enum Kind : uint8_t {
 
 constexpr uint32_t kSentinel = 0xDEADBEEFu;
 
+// A known answer: the output word `word` of function `function` at table row `row` must equal a
+// value computed independently of the SDK's code (a closed form or an IEEE bit pattern, evaluated
+// in double precision on the host): bit for bit when `bits`, else within
+// max(rel |value|, abs), or, for S^beta results (beta > 0), in log space (see compare()).
+struct KnownAnswer {
+    uint32_t row = 0;
+    uint32_t function = 0;
+    uint32_t word = 0;
+    double value = 0.0;
+    double rel = 0.0;
+    double abs = 0.0;
+    bool bits = false;
+    uint32_t expected_bits = 0;
+    float beta = 0.0f;
+    std::string what;
+};
+
 // The table: rows * PARITY_ROW_WORDS words, rows a multiple of PARITY_GROUP_SIZE.
 struct Table {
     uint32_t rows = 0;
     std::vector<uint32_t> words;
     std::vector<std::string> labels;  // what each row is (for failure messages)
+    std::vector<KnownAnswer> known;   // the known-answer rows' expectations
 };
 
 Table make_table();
@@ -59,9 +77,14 @@ struct FunctionInfo {
     // Optional: float words also match within this many ulps (0: no ulp rule). Used where the
     // Vulkan precision rules allow more than 1e-5 (atan: 4096 ulp).
     uint32_t max_ulp = 0;
-    // Optional: a condition number >= 1 of the function at this row, which multiplies rel_tol
-    // (e.g. S^beta turns a 1-ulp difference of S into beta ulps). nullptr: 1.
+    // Optional: a condition number >= 1 of the function at this row, which multiplies rel_tol.
+    // nullptr: 1.
     float (*condition)(const uint32_t* row) = nullptr;
+    // Optional, for results of the form S^beta (and blends of one with 0/1 weights): the beta of
+    // this row. Such words are compared in log space (power_bound() in parity_mirror.cpp) instead
+    // of with rel_tol: a relative bound scaled by beta would pass anything, 0 included, once
+    // beta rel_tol reaches 1.
+    float (*power_beta)(const uint32_t* row) = nullptr;
 };
 const std::vector<FunctionInfo>& functions();
 
@@ -83,6 +106,15 @@ struct Comparison {
 };
 // Compares `gpu` (output buffer of one language) with the C++ evaluation.
 Comparison compare(const Table& table, const Evaluation& cpu, const std::vector<uint32_t>& gpu, size_t max_report = 40);
+
+// The known answers of the table against an output buffer (the GPU's, or the C++ mirror's):
+// how many were checked, how many failed, and the failures as text.
+struct KnownCheck {
+    size_t checked = 0;
+    size_t failures = 0;
+    std::string text;
+};
+KnownCheck check_known_answers(const Table& table, const std::vector<uint32_t>& out);
 
 // The per-group and per-function statistics as markdown, under the heading `title`.
 std::string report(const char* title, const Comparison& c);
