@@ -14,7 +14,7 @@ set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 out="${TMPDIR:-/tmp}/pdfsim_demo"
-width=640 height=360 frames=8 ref_samples=256 device=()
+width=640 height=360 frames=16 ref_samples=256 device=()
 while [[ $# -gt 0 ]]; do
     case "$1" in
         --out) out="${2:?--out needs a folder}"; shift 2 ;;
