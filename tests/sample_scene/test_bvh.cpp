@@ -380,6 +380,24 @@ TEST_CASE("No leaks at contact points: grazing rays beside boxes, thin legs and 
         CHECK_FALSE(scene_visible(s, glm::vec3(-1.0f, 0.0f, 0.0f), SCENE_BVH_NO_TRIANGLE, glm::vec3(-0.5f, -0.5f, 0.0f)));
     }
     CHECK(cases == 64 + 6);
+
+    // 5. A thin slab (1 cm) away from the origin, where the offset is in ULPs: points on its
+    //    underside never see a light above it (the offset never pushes the origin through it), and
+    //    points on its top see the light (no acne).
+    Soup slab;
+    add_object(slab, ShapeType::box, glm::vec3(0.5f, 0.01f, 0.5f), 0.0f, 0, glm::vec3(3.0f, 1.5f, -2.0f));
+    vgb_test::bind_bvh(slab.v0, slab.v1, slab.v2);
+    Rng rng(31);
+    int leaks = 0, acne = 0;
+    for (int i = 0; i < 2000; ++i)
+    {
+        const float x = 3.0f + (rng.uniformf() - 0.5f) * 0.49f, z = -2.0f + (rng.uniformf() - 0.5f) * 0.49f;
+        const glm::vec3 q(3.0f + (rng.uniformf() - 0.5f) * 0.3f, 3.0f, -2.0f + (rng.uniformf() - 0.5f) * 0.3f);
+        leaks += scene_visible(glm::vec3(x, 1.495f, z), glm::vec3(0, -1, 0), SCENE_BVH_NO_TRIANGLE, q) ? 1 : 0;
+        acne += scene_visible(glm::vec3(x, 1.505f, z), glm::vec3(0, 1, 0), SCENE_BVH_NO_TRIANGLE, q) ? 0 : 1;
+    }
+    CHECK(leaks == 0);
+    CHECK(acne == 0);
 }
 
 TEST_CASE("Shared edges, diagonals and corners of a box are no holes", "[bvh]")
