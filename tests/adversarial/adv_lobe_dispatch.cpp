@@ -1,6 +1,7 @@
 // Adversarial inputs into the six public functions that the other adversarial tests reach only
 // through their callers: pdfsim_heuristic_uses_lobes, pdfsim_comparison_lobe,
-// pdfsim_comparison_similarity, pdfsim_acceptance_with_lobes (heuristics.h),
+// pdfsim_comparison_similarity, pdfsim_acceptance_with_lobes (and the pdfsim_comparison_acceptance
+// it goes through, heuristics.h),
 // pdfsim_reservoir_sanitize (reservoir.h) and pdfsim_vmf_pair (vmf.h). Each gets >= 10^6 random
 // and edge-case inputs (garbage structs, garbage PdfsimParams, NaN/Inf/denormal/huge words), and
 // every output is checked against the function's contract comment; where the contract names a
@@ -57,6 +58,41 @@ PdfsimParams params(adv::Rng& r)
 bool same_vmf(const PdfsimVmf& a, const PdfsimVmf& b)
 {
     return adv::same_bits3(a.axis, b.axis) && adv::same_bits(a.sharpness, b.sharpness);
+}
+
+// log S of two lobes in double, from the closed form S = sqrt(A(2ka) A(2kb)) / A(kd) exp(kd - ka - kb)
+// with A(k) = k / (1 - exp(-2k)) (A(0) = 1/2), kd = |ka mu_a + kb mu_b| and kd - ka - kb formed
+// as -2 ka kb (1 - cos) / (kd + ka + kb), 1 - cos = |mu_a - mu_b|^2 / 2, at the axes as given (the
+// contract trusts them to be unit) and the clamped sharpnesses.
+double log_a(double k) { return k > 0.0 ? std::log(k) - std::log(-std::expm1(-2.0 * k)) : std::log(0.5); }
+double log_similarity(const PdfsimVmf& a, const PdfsimVmf& b)
+{
+    const double ka = pdfsim_vmf_clamp_sharpness(a.sharpness), kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
+    const double vx = ka * a.axis.x + kb * b.axis.x, vy = ka * a.axis.y + kb * b.axis.y, vz = ka * a.axis.z + kb * b.axis.z;
+    const double kd = std::sqrt(vx * vx + vy * vy + vz * vz);
+    const double dx = double(a.axis.x) - b.axis.x, dy = double(a.axis.y) - b.axis.y, dz = double(a.axis.z) - b.axis.z;
+    const double sum = kd + ka + kb;
+    const double expo = sum > 0.0 ? -ka * kb * (dx * dx + dy * dy + dz * dz) / sum : 0.0;
+    return std::min(0.0, 0.5 * (log_a(2.0 * ka) + log_a(2.0 * kb)) - log_a(kd) + expo);
+}
+// S^beta against the double reference exp(beta log S): float carries log S to within
+// kLogTol (|log S| + 1) (the A(k) ratios and the exponent each to a few ulps), so the weight is
+// determined to within a factor exp(beta kLogTol (|log S| + 1)); weights below 1e-6 are equal for
+// every use. Compared in log space, so the bound keeps its meaning at any beta (a relative bound on
+// the weight scaled by beta passes anything, 0 included, once it reaches 1); where the bound
+// exceeds 30 (a factor 1e13) float cannot determine the weight and any value in [0, 1] is right.
+constexpr double kLogTol = 2e-6;
+double effective_beta(float beta) { return (std::isfinite(beta) && beta > 0.0f) ? double(beta) : 1.0; }
+bool matches_power(float got, double log_s, float beta)
+{
+    const double b = effective_beta(beta);
+    const double bound = b * kLogTol * (std::fabs(log_s) + 1.0) + 1e-6;
+    if (bound >= 30.0) return true;
+    const double want_log = b * log_s;
+    const double want = std::exp(want_log);
+    if (std::fabs(double(got) - want) <= 1e-6) return true;
+    if (!(got > 0.0f)) return want_log <= std::log(1e-6) + bound;
+    return std::fabs(std::log(double(got)) - want_log) <= bound;
 }
 
 }  // namespace
@@ -160,7 +196,8 @@ TEST_CASE("adversarial: pdfsim_comparison_similarity", "[adversarial][heuristics
 //  - without lobe heuristics the supplied lobes are not read (garbage lobes give the weight that
 //    uniform lobes give, bit for bit);
 //  - with the lobes pdfsim_comparison_lobe fits, it is pdfsim_acceptance (bit for bit);
-//  - SIMILARITY is pdfsim_vmf_acceptance of pdfsim_comparison_similarity of the supplied lobes.
+//  - SIMILARITY is pdfsim_comparison_acceptance of the supplied lobes (bit for bit; that function
+//    has its own test below).
 TEST_CASE("adversarial: pdfsim_acceptance_with_lobes", "[adversarial][heuristics]")
 {
     adv::Rng rng(0xad0704);
@@ -205,13 +242,70 @@ TEST_CASE("adversarial: pdfsim_acceptance_with_lobes", "[adversarial][heuristics
             ADV_EXPECT(f, adv::same_bits(w, wa), "fitted lobes differ from pdfsim_acceptance " + hx(wa) + in());
         }
         if (h == PDFSIM_HEURISTIC_SIMILARITY)
+            ADV_EXPECT(f, adv::same_bits(w, pdfsim_comparison_acceptance(la, lb, p)),
+                       "SIMILARITY is not pdfsim_comparison_acceptance of the supplied lobes" + in());
+    }
+    f.report();
+}
+
+// pdfsim_comparison_acceptance: "pdfsim_vmf_acceptance of pdfsim_comparison_similarity under p
+// (S^beta, or hard) ... The axes are trusted to be unit ... Any input gives a value in [0, 1]." For
+// any lobes and params: in [0, 1] (0 or 1 in hard mode); the large-sharpness option is exactly the
+// two-step form; for unit axes (what pdfsim_comparison_lobe makes) the exact form's soft weight
+// matches exp(beta log S) in double (matches_power), and the hard weight agrees with the double
+// soft weight's side of the threshold except within that same rounding bound of it.
+TEST_CASE("adversarial: pdfsim_comparison_acceptance", "[adversarial][heuristics]")
+{
+    adv::Rng rng(0xad0707);
+    Failures f("pdfsim_comparison_acceptance");
+    double worst = 0.0;
+    for (std::uint64_t i = 0; i < kN; ++i)
+    {
+        PdfsimParams p = params(rng);
+        PdfsimVmf a = adv::any_vmf(rng), b = adv::any_vmf(rng);
+        const bool unit = i % 2 == 0;
+        if (unit)
         {
-            const float ws = pdfsim_vmf_acceptance(pdfsim_comparison_similarity(la, lb, p), p.vmf_beta,
-                                                   p.acceptance == PDFSIM_ACCEPTANCE_HARD, p.hard_threshold);
-            ADV_EXPECT(f, adv::same_bits(w, ws), "SIMILARITY is not S^beta of the supplied lobes " + hx(ws) + in());
-            if (p.acceptance == PDFSIM_ACCEPTANCE_HARD) ADV_EXPECT(f, is01(w), "hard similarity not 0/1" + in());
+            a = pdfsim_comparison_lobe(lobe_state(rng), p);
+            b = (i % 8 == 0) ? a : pdfsim_comparison_lobe(lobe_state(rng), p);
+            if (i % 6 == 0) b.axis = adv::unit_vec3(rng);
+        }
+        ++f.inputs;
+        const float w = pdfsim_comparison_acceptance(a, b, p);
+        auto in = [&] { return " a=" + hx(a) + " b=" + hx(b) + " " + hx(p) + " got=" + hx(w); };
+        const bool hard = p.acceptance == PDFSIM_ACCEPTANCE_HARD;
+        ADV_EXPECT(f, adv::in01(w), "outside [0, 1]" + in());
+        if (hard) ADV_EXPECT(f, is01(w), "hard mode not 0/1" + in());
+        if (p.large_sharpness_approx != 0u)
+        {
+            const float two = pdfsim_vmf_acceptance(pdfsim_vmf_similarity_large_sharpness(a, b), p.vmf_beta, hard, p.hard_threshold);
+            ADV_EXPECT(f, adv::same_bits(w, two), "approx not the two-step form " + hx(two) + in());
+            continue;
+        }
+        if (!unit) continue;
+        const double log_s = log_similarity(a, b);
+        if (!hard)
+        {
+            ADV_EXPECT(f, matches_power(w, log_s, p.vmf_beta), adv::fmt(" double log S %.9g", log_s) + in());
+            const double want = std::exp(effective_beta(p.vmf_beta) * log_s);
+            if (std::fabs(double(w) - want) > 1e-6 && w > 0.0f && want > 0.0)
+                worst = std::max(worst, std::fabs(std::log(double(w)) - effective_beta(p.vmf_beta) * log_s) /
+                                            (effective_beta(p.vmf_beta) * (std::fabs(log_s) + 1.0)));
+        }
+        else
+        {
+            const double thr = std::isfinite(p.hard_threshold) ? double(p.hard_threshold) : 0.5;
+            const double b_eff = effective_beta(p.vmf_beta);
+            const double soft_log = b_eff * log_s;
+            const double bound = b_eff * kLogTol * (std::fabs(log_s) + 1.0) + 1e-6;
+            const bool above = std::exp(soft_log) > thr;
+            const bool near = bound >= 30.0 || (thr > 0.0 && std::fabs(soft_log - std::log(thr)) <= bound) ||
+                              (thr <= 0.0 && soft_log <= std::log(1e-30));
+            if (!near) ADV_EXPECT(f, w == (above ? 1.0f : 0.0f), adv::fmt(" double soft log %.9g, threshold %.9g", soft_log, thr) + in());
         }
     }
+    std::printf("[adversarial] pdfsim_comparison_acceptance: worst |log w - beta log S| / (beta (|log S| + 1)) %.3g (bound %.3g)\n",
+                worst, kLogTol);
     f.report();
 }
 

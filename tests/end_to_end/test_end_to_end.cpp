@@ -459,3 +459,142 @@ TEST_CASE("e2e: contact shadows at 1 rpp - PDF similarity and hybrid have lower 
         CHECK(contact[h][0].smape < geo.smape);
     }
 }
+
+// What tells the PDF similarity apart from "accept every neighbour" and "reject every neighbour"
+// (both of which can pass the contact-shadow comparison above: rejecting all keeps the shadow
+// too). Same configuration as that test (1/M, visibility reuse, SDK defaults, 32 frames, errors
+// over frames 16..31). Asserted for SIMILARITY and HYBRID:
+//  1. acceptance by region, with the lobe states the last frame's spatial pass compared, through
+//     pdfsim_acceptance, over every pair of floor pixels at most spatial_radius apart (same
+//     geometry, so the geometric test accepts them all). The reference tells which lights reach a
+//     pixel: light l "lights" pixel i when it brings >= 10 % of i's unshadowed luminance and >= 95 %
+//     of it arrives; it is "blocked" at i when it brings >= 10 % and <= 5 % arrives.
+//       - same-light lit pairs (every light that brings >= 10 % at either pixel lights both): mean
+//         acceptance >= 0.15 (rejecting every neighbour gives 0);
+//       - lit-against-shadowed pairs (a light lights one pixel and is blocked at the other): mean
+//         acceptance <= 0.05 (accepting every neighbour gives 1), and at most 1/10 of the same-light
+//         pairs' mean.
+//     Measured (48x48, 4 seeds): same-light 0.239 (0.47 for adjacent pixels, falling to 0.12 at
+//     6 px: the defaults' beta = 30 turns the lobes' estimation noise into rejections), against
+//     shadowed 0.009; the same for HYBRID (its counts reach 21 frames, so c = 1);
+//  2. the whole-image MAE at 1 rpp is no worse than geometric's within noise: the per-seed paired
+//     difference d = MAE(heuristic) - MAE(geometric) has mean <= 3 standard errors of d (over the
+//     seeds) + 2 % of geometric's MAE. Measured: similarity 0.0428, hybrid 0.0446, geometric 0.0512
+//     (paired differences -0.0084 and -0.0066, se 0.0015 and 0.0009). This catches "accept every
+//     neighbour" (0.0601 when tried), not "reject every neighbour" (0.0408 when tried: at 1 rpp with
+//     1/M and visibility reuse the light that spatial reuse leaks costs this scene more than its
+//     noise reduction gains), which only the acceptance by region above tells apart.
+TEST_CASE("e2e: the PDF similarity accepts same-light neighbours, rejects lit-against-shadowed ones, and keeps the image error",
+          "[e2e][contact]")
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    const int size = kSlowdown > 1 ? 32 : 48;
+    const World w(size);
+    const std::uint32_t frames = 32, seeds = kSlowdown > 1 ? 2u : 4u;
+    const std::size_t n = std::size_t(size) * std::size_t(size), L = w.ref.lights;
+    REQUIRE(L == w.scene.lights_d.size());
+    REQUIRE(w.ref.light_lit.size() == n * L);
+    // Per pixel: bit l set when light l lights it / is blocked there; 0 when the light brings < 10 %.
+    std::vector<std::uint32_t> lights(n, 0u), blocked(n, 0u), relevant(n, 0u);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        double total = 0.0;
+        for (std::size_t l = 0; l < L; ++l) total += w.ref.light_unshadowed[i * L + l];
+        if (!(total > 0.0)) continue;
+        for (std::size_t l = 0; l < L; ++l)
+        {
+            const double u = w.ref.light_unshadowed[i * L + l], v = w.ref.light_lit[i * L + l];
+            if (u < 0.1 * total) continue;
+            relevant[i] |= 1u << l;
+            if (v >= 0.95 * u) lights[i] |= 1u << l;
+            if (v <= 0.05 * u) blocked[i] |= 1u << l;
+        }
+    }
+    auto floor_pixel = [&](std::size_t i) { return w.gbuffer.valid[i] && w.gbuffer.surfaces[i].object == OBJECT_FLOOR; };
+
+    std::vector<double> mae[6];
+    for (pdfsim::pdfsim_uint h :
+         {pdfsim::PDFSIM_HEURISTIC_GEOMETRIC, pdfsim::PDFSIM_HEURISTIC_SIMILARITY, pdfsim::PDFSIM_HEURISTIC_HYBRID})
+    {
+        double same_sum = 0.0, cross_sum = 0.0;
+        std::size_t same_n = 0, cross_n = 0;
+        for (std::uint32_t s = 0; s < seeds; ++s)
+        {
+            RunConfig cfg;
+            cfg.params = scene_default_params(size);
+            cfg.params.heuristic = h;
+            cfg.params.normalization = pdfsim::PDFSIM_NORMALIZATION_INV_M;
+            cfg.frames = frames;
+            cfg.stats_from_frame = frames / 2;
+            cfg.shade_2rpp = false;
+            cfg.seed = 500 + s;
+            RunResult r = run_frames(w.scene, w.gbuffer, &w.ref, cfg);
+            REQUIRE(r.nonfinite == 0u);
+            REQUIRE(r.final_lobes.size() == n);
+            mae[h].push_back(r.rpp1.all.mae);
+            if (h == pdfsim::PDFSIM_HEURISTIC_GEOMETRIC) continue;
+            const int R = int(cfg.params.spatial_radius);
+            for (int y = 0; y < size; ++y)
+                for (int x = 0; x < size; ++x)
+                {
+                    const std::size_t i = std::size_t(y) * std::size_t(size) + std::size_t(x);
+                    if (!floor_pixel(i) || !relevant[i]) continue;
+                    pdfsim::PdfsimNeighborInfo a;
+                    a.surface = pdfsim_bridge_surface_info(w.gbuffer.surfaces[i]);
+                    a.lobe = r.final_lobes[i];
+                    a.reservoir_m = 1.0f;
+                    a.connection_length = 0.0f;
+                    for (int dy = -R; dy <= R; ++dy)
+                        for (int dx = -R; dx <= R; ++dx)
+                        {
+                            const int qx = x + dx, qy = y + dy;
+                            if ((dx == 0 && dy == 0) || dx * dx + dy * dy > R * R || qx < 0 || qy < 0 || qx >= size || qy >= size)
+                                continue;
+                            const std::size_t j = std::size_t(qy) * std::size_t(size) + std::size_t(qx);
+                            if (!floor_pixel(j) || !relevant[j]) continue;
+                            const std::uint32_t rel = relevant[i] | relevant[j];
+                            const bool same = (lights[i] & rel) == rel && (lights[j] & rel) == rel;
+                            const bool cross = (lights[i] & blocked[j] & relevant[j]) != 0u || (lights[j] & blocked[i] & relevant[i]) != 0u;
+                            if (!same && !cross) continue;
+                            pdfsim::PdfsimNeighborInfo b = a;
+                            b.surface = pdfsim_bridge_surface_info(w.gbuffer.surfaces[j]);
+                            b.lobe = r.final_lobes[j];
+                            const double acc = pdfsim::pdfsim_acceptance(a, b, cfg.params);
+                            if (same)
+                            {
+                                same_sum += acc;
+                                ++same_n;
+                            }
+                            else
+                            {
+                                cross_sum += acc;
+                                ++cross_n;
+                            }
+                        }
+                }
+        }
+        if (h == pdfsim::PDFSIM_HEURISTIC_GEOMETRIC) continue;
+        const double same_mean = same_n ? same_sum / double(same_n) : 0.0, cross_mean = cross_n ? cross_sum / double(cross_n) : 1.0;
+        std::printf("  %-10s acceptance: same-light lit pairs %.3f (%zu), lit-against-shadowed pairs %.3f (%zu)\n", heuristic_name(h),
+                    same_mean, same_n, cross_mean, cross_n);
+        INFO(heuristic_name(h) << ": same-light lit pairs " << same_mean << " over " << same_n << ", lit-against-shadowed "
+                               << cross_mean << " over " << cross_n);
+        CHECK(same_n >= 1000u);
+        CHECK(cross_n >= 100u);
+        CHECK(same_mean >= 0.15);
+        CHECK(cross_mean <= 0.05);
+        CHECK(cross_mean <= 0.1 * same_mean);
+    }
+    std::vector<double> geo = mae[pdfsim::PDFSIM_HEURISTIC_GEOMETRIC];
+    for (pdfsim::pdfsim_uint h : {pdfsim::PDFSIM_HEURISTIC_SIMILARITY, pdfsim::PDFSIM_HEURISTIC_HYBRID})
+    {
+        std::vector<double> d;
+        for (std::size_t s = 0; s < geo.size(); ++s) d.push_back(mae[h][s] - geo[s]);
+        const MeanSe m = mean_se(d), g = mean_se(geo);
+        std::printf("  %-10s whole-image MAE 1 rpp %.5f vs geometric %.5f: paired difference %+.5f (se %.5f)\n", heuristic_name(h),
+                    mean_se(mae[h]).mean, g.mean, m.mean, m.se);
+        INFO(heuristic_name(h) << " whole-image MAE minus geometric's: " << m.mean << " (se " << m.se << ", geometric " << g.mean << ")");
+        CHECK(m.mean <= 3.0 * m.se + 0.02 * g.mean);
+    }
+    std::printf("  (%.2f s)\n", seconds_since(t0));
+}
