@@ -10,9 +10,9 @@
 
 namespace vgb_test {
 
-RunResult run_sample(const std::string& args) {
-    std::string cmd;
-    if (!std::getenv("VK_DRIVER_FILES")) cmd = "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json ";
+RunResult run_sample(const std::string& args, const std::string& cwd) {
+    std::string cmd = cwd.empty() ? "" : "cd '" + cwd + "' && ";
+    if (!std::getenv("VK_DRIVER_FILES")) cmd += "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json ";
     cmd += std::string("'") + VGB_SAMPLE_EXE + "' " + args + " 2>&1";
     RunResult r;
     FILE* p = popen(cmd.c_str(), "r");

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace vgb_test;
 
@@ -21,7 +22,7 @@ vgb::ImageRGBA render(const std::string& name, const std::string& extra) {
 }
 }  // namespace
 
-TEST_CASE("sample_vulkan: same seed, bit-identical images; another seed differs", "[sample_vulkan][gpu]") {
+TEST_CASE("sample_vulkan: the same seed gives bit-identical images and another seed does not", "[sample_vulkan][gpu]") {
     vgb::ImageRGBA a = render("seed3_a", "--seed 3"), b = render("seed3_b", "--seed 3"), c = render("seed4", "--seed 4");
     REQUIRE(a.rgba.size() == b.rgba.size());
     CHECK(a.rgba == b.rgba);
@@ -49,7 +50,7 @@ void check_agree(const vgb::ImageRGBA& g, const vgb::ImageRGBA& h) {
 }
 }  // namespace
 
-TEST_CASE("sample_vulkan: the HLSL builds (glslang, DXC) give the GLSL build's image", "[sample_vulkan][gpu]") {
+TEST_CASE("sample_vulkan: the HLSL builds (glslang and DXC) give the GLSL build's image", "[sample_vulkan][gpu]") {
     vgb::ImageRGBA g = render("lang_glsl", "--seed 5 --shader-lang glsl");
     check_agree(g, render("lang_hlsl", "--seed 5 --shader-lang hlsl"));
 #ifdef VGB_HAVE_DXC
@@ -70,5 +71,20 @@ TEST_CASE("sample_vulkan: rays per pixel traced follow --rpp", "[sample_vulkan][
         INFO("rpp " << rpp << " traced " << traced);
         CHECK(traced <= asked + 1e-9);
         CHECK(traced >= asked - 0.05);
+    }
+}
+
+TEST_CASE("sample_vulkan: --export writes the scene as rendered and relative paths are relative to the working directory",
+          "[sample_vulkan][gpu]") {
+    const std::string dir = fresh_dir("export_run");
+    RunResult r = run_sample(std::string(kArgs) + " --frames 2 --out rel_out --export rel_scene", dir);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("output: " + dir + "/rel_out") != std::string::npos);  // printed absolute
+    for (const std::string f : {"/rel_out/record.json", "/rel_out/beauty.exr", "/rel_scene/scene.ply", "/rel_scene/scene.json"}) {
+        std::FILE* fp = std::fopen((dir + f).c_str(), "rb");
+        INFO(f);
+        CHECK(fp != nullptr);
+        if (fp) std::fclose(fp);
     }
 }
