@@ -25,7 +25,7 @@ namespace pdfsim {
 #include <pdfsim/core.h>
 
 // The host/shader structs: sizes and offsets are part of the GPU contract (params.h).
-static_assert(sizeof(PdfsimParams) == 112, "PdfsimParams must be 112 bytes (28 x 32-bit)");
+static_assert(sizeof(PdfsimParams) == 128, "PdfsimParams must be 128 bytes (32 x 32-bit): the Vulkan push-constant minimum");
 static_assert(sizeof(PdfsimParams) % 16 == 0, "PdfsimParams must be a multiple of 16 bytes");
 static_assert(offsetof(PdfsimParams, heuristic) == 0, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, normal_threshold) == 16, "PdfsimParams layout");
@@ -34,7 +34,10 @@ static_assert(offsetof(PdfsimParams, hard_threshold) == 48, "PdfsimParams layout
 static_assert(offsetof(PdfsimParams, moving_light_lambda) == 64, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, spatial_radius) == 80, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, viewport_width) == 96, "PdfsimParams layout");
-static_assert(offsetof(PdfsimParams, reserved1) == 108, "PdfsimParams layout");
+static_assert(offsetof(PdfsimParams, temporal_search_radius) == 108, "PdfsimParams layout");
+static_assert(offsetof(PdfsimParams, temporal_normal_threshold) == 112, "PdfsimParams layout");
+static_assert(offsetof(PdfsimParams, temporal_depth_threshold) == 116, "PdfsimParams layout");
+static_assert(offsetof(PdfsimParams, reserved3) == 124, "PdfsimParams layout");
 static_assert(sizeof(PdfsimPackedReservoir) == 16, "PdfsimPackedReservoir is 16 bytes per pixel");
 static_assert(sizeof(PdfsimPackedLobeState) == 8, "PdfsimPackedLobeState is 8 bytes per pixel");
 static_assert(alignof(PdfsimPackedReservoir) <= 16 && alignof(PdfsimPackedLobeState) <= 8, "packed alignment");

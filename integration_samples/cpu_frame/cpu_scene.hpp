@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -90,7 +91,11 @@ struct Scene
     glm::dvec2 rug_min, rug_max;  // the rug's rectangle on the floor (x, y)
     // Orthographic camera: ray origin = plane_center + sx right + sy up, direction view_dir.
     glm::dvec3 view_dir, cam_right, cam_up, plane_center;
-    double extent = 0.0;   // width and height of the view, scene units
+    double extent = 0.0;   // width and height of the view, scene units (orthographic camera)
+    // 0: the orthographic camera above (the default). > 0: a pinhole camera at plane_center
+    // looking along view_dir, with this tangent of half the horizontal field of view (for camera
+    // motion tests: moving forward then changes the image, not only the depths).
+    double tan_half_fov = 0.0;
     double contact_radius = 0.0;  // floor distance from the contact point counted as "near"
     glm::dvec3 contact_point;     // the floor point under the sphere
 };
@@ -330,15 +335,58 @@ struct GBuffer
     std::vector<std::uint8_t> valid;     // 1 where a primary ray hit something
     std::vector<glm::dvec3> position_d;  // double-precision hit points (reference)
     std::vector<glm::dvec3> normal_d;
+    // pdfsim_bridge_motion_vector per pixel (bridge.h's convention): previous image position
+    // minus this pixel's centre, in pixels, and previous linear depth minus this one. Zero when
+    // built without a previous camera; NaN where the point was behind the previous camera.
+    std::vector<glm::vec3> motion;
 };
 
 // Primary hit through pixel (x, y) centre; object OBJECT_NONE when the ray hits nothing.
-inline bool primary_hit(const Scene& s, int x, int y, glm::dvec3& pos, glm::dvec3& normal, double& depth, int& object)
+// The camera ray through the continuous image position (px, py) (pixel units, pixel centres at
+// +0.5): origin o and direction d with dot(d, view_dir) = 1, so the ray parameter t of a hit is
+// its linear depth (distance from the camera plane along view_dir).
+inline void camera_ray(const Scene& s, double px, double py, glm::dvec3& o, glm::dvec3& d)
 {
-    double sx = ((x + 0.5) / s.width - 0.5) * s.extent;
-    double sy = (0.5 - (y + 0.5) / s.height) * s.extent * (double(s.height) / s.width);
-    glm::dvec3 o = s.plane_center + sx * s.cam_right + sy * s.cam_up;
-    glm::dvec3 d = s.view_dir;
+    const double aspect = double(s.height) / double(s.width);
+    if (s.tan_half_fov > 0.0)
+    {
+        double a = (2.0 * px / s.width - 1.0) * s.tan_half_fov;
+        double b = (1.0 - 2.0 * py / s.height) * s.tan_half_fov * aspect;
+        o = s.plane_center;
+        d = s.view_dir + a * s.cam_right + b * s.cam_up;
+        return;
+    }
+    double sx = (px / s.width - 0.5) * s.extent;
+    double sy = (0.5 - py / s.height) * s.extent * aspect;
+    o = s.plane_center + sx * s.cam_right + sy * s.cam_up;
+    d = s.view_dir;
+}
+
+// Where the camera of `s` sees world point q: continuous image position (pixel centres at +0.5)
+// and linear depth. False when q is not in front of the camera. The inverse of camera_ray.
+inline bool project_to_image(const Scene& s, glm::dvec3 q, glm::dvec2& image_pos, double& depth)
+{
+    const double aspect = double(s.height) / double(s.width);
+    glm::dvec3 rel = q - s.plane_center;
+    depth = glm::dot(rel, s.view_dir);
+    double sx = glm::dot(rel, s.cam_right), sy = glm::dot(rel, s.cam_up);
+    if (s.tan_half_fov > 0.0)
+    {
+        if (!(depth > 0.0)) return false;
+        image_pos.x = (sx / depth / s.tan_half_fov + 1.0) * 0.5 * s.width;
+        image_pos.y = (1.0 - sy / depth / (s.tan_half_fov * aspect)) * 0.5 * s.height;
+        return true;
+    }
+    image_pos.x = (sx / s.extent + 0.5) * s.width;
+    image_pos.y = (0.5 - sy / (s.extent * aspect)) * s.height;
+    return true;
+}
+
+// Nearest hit along the camera ray through the continuous image position (px, py).
+inline bool primary_hit_at(const Scene& s, double px, double py, glm::dvec3& pos, glm::dvec3& normal, double& depth, int& object)
+{
+    glm::dvec3 o, d;
+    camera_ray(s, px, py, o, d);
     double best = std::numeric_limits<double>::infinity();
     object = OBJECT_NONE;
     if (d.z < 0.0)
@@ -372,8 +420,26 @@ inline bool primary_hit(const Scene& s, int x, int y, glm::dvec3& pos, glm::dvec
     depth = best;
     return true;
 }
+inline bool primary_hit(const Scene& s, int x, int y, glm::dvec3& pos, glm::dvec3& normal, double& depth, int& object)
+{
+    return primary_hit_at(s, x + 0.5, y + 0.5, pos, normal, depth, object);
+}
 
-inline GBuffer build_gbuffer(const Scene& s)
+// The scene seen from a camera moved by `offset` (world space, scene units): same geometry and
+// lights, the camera's origin (orthographic: the image plane's centre) shifted.
+inline Scene moved_camera(const Scene& s, glm::dvec3 offset)
+{
+    Scene m = s;
+    m.plane_center += offset;
+    return m;
+}
+
+// The G-buffer of `s`; with `previous` (the previous frame's camera over the same static
+// geometry) also the motion vectors, by projecting each hit point into that camera.
+
+// The G-buffer of `s`; with `previous` (the previous frame's camera over the same static
+// geometry) also the motion vectors, by projecting each hit point into that camera.
+inline GBuffer build_gbuffer(const Scene& s, const Scene* previous = nullptr)
 {
     GBuffer g;
     g.width = s.width;
@@ -383,6 +449,7 @@ inline GBuffer build_gbuffer(const Scene& s)
     g.valid.assign(n, 0);
     g.position_d.assign(n, glm::dvec3(0.0));
     g.normal_d.assign(n, glm::dvec3(0.0, 0.0, 1.0));
+    g.motion.assign(n, glm::vec3(0.0f));
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x)
         {
@@ -395,7 +462,9 @@ inline GBuffer build_gbuffer(const Scene& s)
             PdfsimBridgeSurface& b = g.surfaces[i];
             b.position = glm::vec3(pos);
             b.normal = glm::vec3(nrm);
-            b.to_camera = glm::vec3(-s.view_dir);
+            glm::dvec3 ray_o, ray_d;
+            camera_ray(s, x + 0.5, y + 0.5, ray_o, ray_d);
+            b.to_camera = glm::vec3(-glm::normalize(ray_d));
             b.albedo = glm::vec3(m.albedo);
             b.roughness = float(m.roughness);
             b.specular = float(m.specular);
@@ -405,6 +474,12 @@ inline GBuffer build_gbuffer(const Scene& s)
             g.valid[i] = 1;
             g.position_d[i] = pos;
             g.normal_d[i] = nrm;
+            glm::dvec2 prev_pos;
+            double prev_depth;
+            if (previous && project_to_image(*previous, pos, prev_pos, prev_depth))
+                g.motion[i] = glm::vec3(glm::dvec3(prev_pos.x - (x + 0.5), prev_pos.y - (y + 0.5), prev_depth - depth));
+            else if (previous)
+                g.motion[i] = glm::vec3(std::numeric_limits<float>::quiet_NaN());
         }
     return g;
 }
@@ -437,10 +512,12 @@ inline Reference compute_reference(const Scene& s, const GBuffer& g, int quadrat
     r.unshadowed.assign(n, glm::dvec3(0.0));
     r.all_mask.assign(n, 0);
     r.contact_mask.assign(n, 0);
-    const glm::dvec3 wo = -s.view_dir;
     for (std::size_t i = 0; i < n; ++i)
     {
         if (!g.valid[i]) continue;
+        glm::dvec3 ray_o, ray_d;  // towards the camera: -view_dir (orthographic) or per pixel (pinhole)
+        camera_ray(s, double(i % std::size_t(s.width)) + 0.5, double(i / std::size_t(s.width)) + 0.5, ray_o, ray_d);
+        const glm::dvec3 wo = -glm::normalize(ray_d);
         r.all_mask[i] = 1;
         ++r.all_count;
         const int obj = g.surfaces[i].object;
@@ -486,6 +563,12 @@ struct BridgeState
     const std::vector<PdfsimPackedReservoir>* reservoirs = nullptr;  // spatial inputs (temporal outputs)
     const std::vector<PdfsimPackedLobeState>* lobes = nullptr;
     std::uint64_t shadow_rays = 0;  // rays traced through pdfsim_bridge_visible
+    // The previous frame, read by the temporal pass: its G-buffer (null: the camera did not move,
+    // the previous G-buffer is `gbuffer`), its final reservoirs and its lobe states (null: none).
+    const GBuffer* previous_gbuffer = nullptr;
+    const std::vector<PdfsimPackedReservoir>* history = nullptr;
+    const std::vector<PdfsimPackedLobeState>* history_lobes = nullptr;
+    std::uint64_t previous_surface_loads = 0;  // pdfsim_bridge_load_surface(.., true, ..) calls
 };
 inline BridgeState& bridge_state()
 {
@@ -493,24 +576,27 @@ inline BridgeState& bridge_state()
     return state;
 }
 
-inline bool bridge_pixel_index(pdfsim_int2 pixel, std::size_t& index)
+inline bool bridge_pixel_index(pdfsim_int2 pixel, std::size_t& index, bool previous_frame = false)
 {
     const BridgeState& st = bridge_state();
-    if (!st.gbuffer) return false;
-    if (pixel.x < 0 || pixel.y < 0 || pixel.x >= st.gbuffer->width || pixel.y >= st.gbuffer->height) return false;
-    index = std::size_t(pixel.y) * std::size_t(st.gbuffer->width) + std::size_t(pixel.x);
-    return st.gbuffer->valid[index] != 0;
+    const GBuffer* g = previous_frame && st.previous_gbuffer ? st.previous_gbuffer : st.gbuffer;
+    if (!g) return false;
+    if (pixel.x < 0 || pixel.y < 0 || pixel.x >= g->width || pixel.y >= g->height) return false;
+    index = std::size_t(pixel.y) * std::size_t(g->width) + std::size_t(pixel.x);
+    return g->valid[index] != 0;
 }
 
-// Static camera and scene: the previous frame's G-buffer is this frame's.
+// The current or the previous frame's G-buffer (the same one while the camera stands still).
 inline pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool previous_frame, PdfsimBridgeSurface& surface)
 {
-    (void)previous_frame;
+    BridgeState& st = bridge_state();
+    if (previous_frame) ++st.previous_surface_loads;
     std::size_t i;
-    if (!bridge_pixel_index(pixel, i)) return false;
-    surface = bridge_state().gbuffer->surfaces[i];
+    if (!bridge_pixel_index(pixel, i, previous_frame)) return false;
+    surface = (previous_frame && st.previous_gbuffer ? st.previous_gbuffer : st.gbuffer)->surfaces[i];
     return true;
 }
+
 
 inline PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface surface)
 {
@@ -600,6 +686,31 @@ inline pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PdfsimLobeSt
     return true;
 }
 
+// The G-buffer's motion vector (bridge.h: previous minus current image position in pixels, and
+// previous minus current linear depth); zero for a static camera.
+inline pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2 pixel, PdfsimBridgeSurface surface)
+{
+    (void)surface;
+    const GBuffer* g = bridge_state().gbuffer;
+    std::size_t i;
+    if (!g || g->motion.empty() || !bridge_pixel_index(pixel, i)) return pdfsim_float3(0.0f);
+    return g->motion[i];
+}
+
+// The previous frame's final reservoir and lobe state at a previous-frame pixel.
+inline pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PdfsimReservoir& reservoir, PdfsimLobeState& lobe)
+{
+    const BridgeState& st = bridge_state();
+    reservoir = pdfsim_reservoir_empty();
+    lobe = pdfsim_lobe_state_reset();
+    std::size_t i;
+    if (!st.history || !st.history_lobes || !bridge_pixel_index(pixel, i, true)) return false;
+    reservoir = pdfsim_reservoir_unpack((*st.history)[i]);
+    lobe = pdfsim_lobe_state_unpack((*st.history_lobes)[i]);
+    return true;
+}
+
+
 }  // namespace pdfsim_cpu_scene
 
 // The stages, compiled inside this namespace against the bridge above.
@@ -686,6 +797,11 @@ struct RunConfig
     // estimator sample was added) instead of the updated ones, so the acceptance weights do not
     // depend on this frame's candidates. The stored lobes are updated as usual.
     bool spatial_uses_previous_lobes = false;
+    // Camera motion: frame f sees the scene from the camera moved by f * camera_step (world space,
+    // scene units per frame; moved_camera). Every frame then has its own G-buffer with motion
+    // vectors, and the temporal pass reprojects through them. `ref` describes frame 0's camera
+    // only, so with motion the metrics are not meaningful. 0 (default): the static camera.
+    glm::dvec3 camera_step{0.0};
 };
 
 struct ShadedOutput
@@ -707,6 +823,12 @@ struct RunResult
     double acceptance_mean = 0.0;       // mean acceptance weight per neighbour slot (off-screen slots count 0)
     double mean_lobe_sharpness = 0.0;   // over valid pixels at the last frame (unsmoothed)
     double seconds = 0.0;
+    // The temporal pass per frame and pixel: 1 where it found no history (PdfsimTemporalResult::
+    // disoccluded) at a valid pixel, and which previous-frame pixel it used ((-1, -1): none).
+    std::vector<std::vector<std::uint8_t>> disoccluded;
+    std::vector<std::vector<pdfsim_int2>> previous_pixel;
+    std::vector<GBuffer> frame_gbuffers;  // with camera motion: each frame's G-buffer (motion vectors included)
+    double previous_surface_loads_per_pixel = 0.0;  // previous-frame surfaces the temporal pass loaded, per pixel per frame
 };
 
 inline bool reservoir_finite(const PdfsimReservoir& r)
@@ -720,18 +842,33 @@ inline bool lobe_finite(const PdfsimLobeState& l)
            std::isfinite(l.count);
 }
 
-// Renders cfg.frames frames of the static scene and measures them against `ref` (may be null:
-// no metrics). Per frame and pixel:
-//   pass 1: pdfsim_initial_sampling -> pdfsim_temporal_resampling (history = last frame's final
-//           reservoir and lobe, identity reprojection); outputs stored packed;
+// Renders cfg.frames frames of the static scene (camera moving by cfg.camera_step per frame) and
+// measures them against `ref` (may be null: no metrics). Per frame and pixel:
+//   pass 1: pdfsim_initial_sampling -> pdfsim_temporal_resampling, which reprojects through the
+//           bridge (motion vectors, the previous G-buffer, the last frame's final reservoirs and
+//           lobe states); outputs stored packed;
+
 //   pass 2: pdfsim_spatial_resampling (neighbours read pass 1's packed outputs through the
 //           bridge) -> shading (1 rpp and/or 2 rpp); the final reservoir is stored packed as the
 //           next frame's history.
-inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Reference* ref, const RunConfig& cfg)
+inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, const Reference* ref, const RunConfig& cfg)
 {
-    const int w = gbuffer.width, h = gbuffer.height;
+    const int w = static_gbuffer.width, h = static_gbuffer.height;
     const std::size_t n = std::size_t(w) * std::size_t(h);
+    const bool moving = cfg.camera_step != glm::dvec3(0.0);
     RunResult res;
+    if (moving)
+    {
+        if (w != scene.width || h != scene.height)
+            throw std::invalid_argument("run_frames: the G-buffer must match the scene's image size");
+        res.frame_gbuffers.reserve(cfg.frames);
+        for (std::uint32_t f = 0; f < cfg.frames; ++f)
+        {
+            const Scene now = moved_camera(scene, double(f) * cfg.camera_step);
+            const Scene before = moved_camera(scene, double(f) * cfg.camera_step - cfg.camera_step);
+            res.frame_gbuffers.push_back(build_gbuffer(now, f > 0 ? &before : nullptr));
+        }
+    }
     std::vector<PdfsimPackedReservoir> history(n), temporal_out(n), final_out(n);
     std::vector<PdfsimPackedLobeState> lobe_history(n), lobe_out(n);
     const PdfsimReservoir empty = pdfsim_reservoir_empty();
@@ -752,7 +889,8 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
     BridgeState& st = bridge_state();
     const BridgeState saved = st;
     st.scene = &scene;
-    st.gbuffer = &gbuffer;
+    st.gbuffer = &static_gbuffer;
+    st.previous_surface_loads = 0;
     st.shadow_rays = 0;
     std::uint64_t final_rays = 0, valid_pixel_frames = 0, visited = 0;
     double used_sum = 0.0, accept_sum = 0.0;
@@ -761,9 +899,17 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
     for (int k = 0; k < 2; ++k)
         if (shade[k]) frame_img[k].assign(n, glm::vec3(0.0f));
 
+    const GBuffer* last_gbuffer = &static_gbuffer;
     for (std::uint32_t f = 0; f < cfg.frames; ++f)
     {
+        const GBuffer& gbuffer = moving ? res.frame_gbuffers[f] : static_gbuffer;
+        last_gbuffer = &gbuffer;
+        st.gbuffer = &gbuffer;
+        st.previous_gbuffer = moving && f > 0 ? &res.frame_gbuffers[f - 1] : nullptr;
+        std::vector<std::uint8_t> dis_mask(n, 0);
+        std::vector<pdfsim_int2> prev_px(n, pdfsim_int2(-1, -1));
         PdfsimParams p = cfg.params;
+
         p.frame_index = cfg.seed * 65536u + f;
         p.viewport_width = pdfsim_uint(w);
         p.viewport_height = pdfsim_uint(h);
@@ -771,6 +917,8 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
         // ---- pass 1: initial sampling and temporal resampling
         st.reservoirs = nullptr;
         st.lobes = nullptr;
+        st.history = &history;  // the last frame's final reservoirs and lobe states
+        st.history_lobes = &lobe_history;
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
             {
@@ -787,12 +935,12 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
                 PdfsimInitialResult ini = pdfsim_initial_sampling(surf, pixel, p);
                 if (!reservoir_finite(ini.reservoir) || !std::isfinite(ini.estimator_weight)) ++res.nonfinite;
                 PdfsimTemporalInput tin;
-                tin.history = pdfsim_reservoir_unpack(history[i]);
-                tin.history_lobe = pdfsim_lobe_state_unpack(lobe_history[i]);
-                tin.history_valid = cfg.temporal && f > 0;
+                tin.history_valid = cfg.temporal && f > 0;  // "no history" for the first frame
                 tin.estimator_dir = ini.estimator_dir;
                 tin.estimator_weight = ini.estimator_weight;
-                PdfsimTemporalResult tr = pdfsim_temporal_resampling(ini.reservoir, surf, surf, tin, pixel, p);
+                PdfsimTemporalResult tr = pdfsim_temporal_resampling(ini.reservoir, surf, tin, pixel, p);
+                dis_mask[i] = tr.disoccluded ? 1 : 0;
+                prev_px[i] = tr.previous_pixel;
                 if (!reservoir_finite(tr.reservoir) || !lobe_finite(tr.lobe)) ++res.nonfinite;
                 temporal_out[i] = pdfsim_reservoir_pack(tr.reservoir);
                 lobe_out[i] = pdfsim_lobe_state_pack(tr.lobe);
@@ -841,6 +989,10 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
                     frame_img[1][i] = trace_visible(surf, r.light_id, r.light_uv) ? c : glm::vec3(0.0f);
                 }
             }
+        st.history = nullptr;
+        st.history_lobes = nullptr;
+        res.disoccluded.push_back(std::move(dis_mask));
+        res.previous_pixel.push_back(std::move(prev_px));
         std::swap(history, final_out);
         std::swap(lobe_history, lobe_out);
 
@@ -889,7 +1041,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
     std::size_t valid = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
-        if (!gbuffer.valid[i]) continue;
+        if (!last_gbuffer->valid[i]) continue;
         ++valid;
         sharp += double(pdfsim_lobe_state_to_vmf(pdfsim_lobe_state_unpack(lobe_history[i])).sharpness);
     }
@@ -897,6 +1049,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& gbuffer, const Re
     const double pf = valid_pixel_frames ? 1.0 / double(valid_pixel_frames) : 0.0;
     res.stage_rays_per_pixel = double(st.shadow_rays) * pf;
     res.final_rays_per_pixel = double(final_rays) * pf;
+    res.previous_surface_loads_per_pixel = double(st.previous_surface_loads) * pf;
     res.neighbors_used = used_sum * pf;
     res.acceptance_mean = visited ? accept_sum / double(visited) : 0.0;
     st = saved;

@@ -58,4 +58,24 @@ pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir);
 pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLobeState) lobe);
 
+// The motion of the surface point seen through `pixel` (its centre) back to the previous frame,
+// as the engine's G-buffer pass writes it for TAA or upscaling:
+//   xy: its screen position in the previous frame minus its position now, in pixels, on the
+//       same axes as `pixel` (x grows with the column index, y with the row index), so the point
+//       lay at (pixel + 0.5 + xy) last frame, pixel centres at +0.5. An engine that stores the
+//       opposite sign (current minus previous) or UV units negates or scales it here.
+//   z:  its linear depth (PdfsimSurfaceInfo.linear_depth, same units) in the previous frame
+//       minus its linear depth now: > 0 when the camera moved towards it.
+// (0, 0, 0) for a static camera and scene. The temporal pass calls it once per pixel; a
+// non-finite value means "no history" for that pixel.
+pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2 pixel, PdfsimBridgeSurface surface);
+
+// The temporal pass's history at a pixel of the PREVIOUS frame: the final reservoir that frame
+// produced there (after spatial resampling) and the lobe state its temporal pass wrote. Return
+// false when unavailable (not written, outside the viewport). Called at most once per pixel, at
+// the pixel the reprojection chose; the previous surface itself comes from
+// pdfsim_bridge_load_surface(pixel, true, ...).
+pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir,
+                                       PDFSIM_OUT(PdfsimLobeState) lobe);
+
 #endif  // PDFSIM_BRIDGE_H

@@ -4,7 +4,8 @@
 // so std140, std430, HLSL constant/structured buffers and C++ agree byte for byte with no
 // padding rules involved. include/pdfsim/pdfsim.hpp checks sizes and offsets with
 // static_assert and tests/gpu_parity reads a PdfsimParams back on the GPU field by field.
-// PdfsimParams is 112 bytes: it fits the 128-byte push-constant minimum of Vulkan.
+// PdfsimParams is 128 bytes: exactly the push-constant minimum of Vulkan (no field may be added
+// without removing one; reserved2/3 are the free slots).
 #ifndef PDFSIM_PARAMS_H
 #define PDFSIM_PARAMS_H
 #include "platform.h"
@@ -40,6 +41,7 @@ PDFSIM_CONST pdfsim_uint PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT = 1u;  // own selec
 // runtime counts, so no loop is unbounded on the GPU).
 PDFSIM_CONST pdfsim_uint PDFSIM_MAX_INITIAL_CANDIDATES = 64u;
 PDFSIM_CONST pdfsim_uint PDFSIM_MAX_SPATIAL_SAMPLES = 16u;
+PDFSIM_CONST pdfsim_uint PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS = 2u;  // pixels: at most 1 + 24 previous surfaces per pixel
 
 // Every tunable of the method. Units, defaults and sources are in docs/api.md and in the
 // comments (the bracketed source tags, [RTXDI], [2nd-hand], [design model] ..., are explained
@@ -51,7 +53,8 @@ struct PdfsimParams
     pdfsim_uint acceptance;         // PDFSIM_ACCEPTANCE_*; default SOFT ([design model]: hard was noisier)
     pdfsim_uint hybrid_count;       // PDFSIM_HYBRID_COUNT_*; default LOBE ([design model]; docs/math.md s.8)
 
-    pdfsim_float normal_threshold;  // cosine; accept when dot(n_a, n_b) >= it; 0.5 [RTXDI 3.0, Falcor]
+    pdfsim_float normal_threshold;  // cosine; accept when dot(n_a, n_b) >= it; 0.5 [RTXDI 3.0, Falcor]. These two are
+                                    // the spatial heuristics'; the temporal test has its own (temporal_*_threshold)
     pdfsim_float depth_threshold;   // relative; accept when |d_a - d_b| <= it * max(d_a, d_b); 0.1 [RTXDI];
                                     // 0 turns the depth test off (as RTXDI reads a threshold <= 0)
     pdfsim_float roughness_threshold;  // relative roughness difference allowed; 0.5 [RTXDI sample]
@@ -84,8 +87,20 @@ struct PdfsimParams
     pdfsim_uint viewport_width;     // pixels; neighbours outside the viewport are skipped
     pdfsim_uint viewport_height;    // pixels
     pdfsim_uint reserved0;          // keeps the size a multiple of 16 bytes; write 0
-    pdfsim_uint reserved1;
+    pdfsim_uint temporal_search_radius;  // pixels, 0..PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS; default 1. When the
+                                    // reprojected pixel fails the temporal test, the (2r+1)^2 - 1 pixels around it
+                                    // are tried ring by ring until one passes (0: no search). 1 covers what RTXDI's
+                                    // 8 extra tries at int((u - 0.5) * 4) in {-1, 0, 1} reach [RTXDI DI temporal pass]
+
+    pdfsim_float temporal_normal_threshold;  // cosine; the temporal test accepts a previous surface when
+                                    // dot(n, n_prev) >= it; 0.5 [RTXDI ReSTIR DI temporal default]
+    pdfsim_float temporal_depth_threshold;   // relative; accept when |d_expected - d_prev| <= it * max(both), with
+                                    // d_expected = linear depth + motion.z (pdfsim_bridge_motion_vector); <= 0 turns
+                                    // the depth test off (pdfsim_accept_geometric); 0.1 [RTXDI temporal default]
+    pdfsim_uint reserved2;          // keep the size a multiple of 16 bytes (128, Vulkan's push-constant minimum); write 0
+    pdfsim_uint reserved3;
 };
+
 
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
 struct PdfsimPackedReservoir
@@ -131,7 +146,11 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.viewport_width = 0u;
     p.viewport_height = 0u;
     p.reserved0 = 0u;
-    p.reserved1 = 0u;
+    p.temporal_search_radius = 1u;
+    p.temporal_normal_threshold = 0.5f;
+    p.temporal_depth_threshold = 0.1f;
+    p.reserved2 = 0u;
+    p.reserved3 = 0u;
     return p;
 }
 

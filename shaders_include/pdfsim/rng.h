@@ -17,6 +17,7 @@ PDFSIM_CONST pdfsim_uint PDFSIM_RNG_STREAM_INITIAL = 0u;     // initial candidat
 PDFSIM_CONST pdfsim_uint PDFSIM_RNG_STREAM_TEMPORAL = 1u;    // temporal merge
 PDFSIM_CONST pdfsim_uint PDFSIM_RNG_STREAM_SPATIAL = 2u;     // neighbour offsets and spatial merge
 PDFSIM_CONST pdfsim_uint PDFSIM_RNG_STREAM_SIMILARITY = 3u;  // the mean-direction estimator's own selection
+PDFSIM_CONST pdfsim_uint PDFSIM_RNG_STREAM_REPROJECTION = 4u;  // the temporal pass's search for a previous surface
 PDFSIM_CONST pdfsim_uint PDFSIM_RNG_STREAM_USER = 16u;
 
 struct PdfsimRng

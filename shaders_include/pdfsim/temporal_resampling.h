@@ -1,31 +1,161 @@
-// pdfsim/temporal_resampling.h - merges the reprojected history into the current reservoir and
-// advances the pixel's mean-direction estimate.
+// pdfsim/temporal_resampling.h - finds the pixel's surface in the previous frame (reprojection
+// through the engine's motion vector, a bounded search, the disocclusion decision), merges that
+// history into the current reservoir and advances the pixel's mean-direction estimate.
+//
+// What the temporal pass reads through the bridge: this pixel's motion vector
+// (pdfsim_bridge_motion_vector), the previous frame's G-buffer (pdfsim_bridge_load_surface(.., true,
+// ..)) at up to 1 + 8 r (r + 1) pixels (r = p.temporal_search_radius), and the previous frame's
+// final reservoir and lobe state at the one pixel it chose (pdfsim_bridge_load_history).
 #ifndef PDFSIM_TEMPORAL_RESAMPLING_H
 #define PDFSIM_TEMPORAL_RESAMPLING_H
 #include "bridge.h"
 #include "rng.h"
 
-// Inputs the engine gathers by reprojection (motion vectors are the engine's business).
+// What the engine passes to the temporal stage.
 struct PdfsimTemporalInput
 {
-    PdfsimReservoir history;          // last frame's final reservoir at the reprojected pixel
-    PdfsimLobeState history_lobe;     // last frame's lobe state at the reprojected pixel
-    pdfsim_bool history_valid;        // false: no reprojection (off screen, first frame)
+    pdfsim_bool history_valid;        // false: the previous frame is unusable as a whole (first frame,
+                                      // camera cut, resize): every pixel restarts, nothing is loaded
     pdfsim_float3 estimator_dir;      // from PdfsimInitialResult
     pdfsim_float estimator_weight;    // from PdfsimInitialResult
+};
+
+// The previous frame's data for one pixel: what pdfsim_temporal_reproject found, or what an engine
+// with its own reprojection hands to pdfsim_temporal_merge.
+struct PdfsimTemporalHistory
+{
+    pdfsim_bool found;                // a previous surface passed the temporal test and its history loaded
+    pdfsim_int2 pixel;                // the previous-frame pixel used; (-1, -1) when not found
+    PdfsimBridgeSurface surface;      // the previous frame's surface there (the current one when not found)
+    PdfsimReservoir reservoir;        // the previous frame's final reservoir there (empty when not found)
+    PdfsimLobeState lobe;             // the previous frame's lobe state there (reset when not found)
+    pdfsim_uint surfaces_loaded;      // previous-frame surfaces the search loaded, 0 .. 1 + 8 r (r + 1)
 };
 
 struct PdfsimTemporalResult
 {
     PdfsimReservoir reservoir;  // merged reservoir
     PdfsimLobeState lobe;       // updated lobe state (store it for the next frame)
-    pdfsim_bool disoccluded;    // the history was rejected: reservoir and lobe restarted
+    pdfsim_bool disoccluded;    // no history was used: reservoir and lobe restarted
+    pdfsim_int2 previous_pixel; // the previous-frame pixel whose history was merged; (-1, -1) if none
 };
 
-// Temporal resampling [Bitterli 2020] of `current` (from initial sampling) with the history:
-//  - the history is rejected (a disocclusion) when it is invalid or fails the geometric test
-//    between this frame's and the previous frame's surface (p.normal_threshold,
-//    p.depth_threshold); the lobe state then restarts from pdfsim_lobe_state_reset();
+// The previous-frame pixel under the point seen through `pixel`: floor(pixel + 0.5 + motion.xy),
+// the pixel whose square contains the point's previous position (motion from
+// pdfsim_bridge_motion_vector). Writes (-1, -1) and returns false when motion.xy is not finite or
+// the position lies farther than p.temporal_search_radius + 1 pixels outside the viewport (nothing
+// the search could reach). Pixel coordinates and viewport sizes are clamped to 2^22 first (exact
+// in float with the +0.5), so no float-to-int conversion or offset overflows.
+PDFSIM_FUNC pdfsim_bool pdfsim_reprojected_pixel(pdfsim_uint2 pixel, pdfsim_float3 motion, PdfsimParams p,
+                                                PDFSIM_OUT(pdfsim_int2) previous_pixel)
+{
+    previous_pixel = pdfsim_int2(-1, -1);
+    if (!(pdfsim_is_finite(motion.x) && pdfsim_is_finite(motion.y))) return false;
+    pdfsim_float reach = pdfsim_float(min(p.temporal_search_radius, PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS)) + 1.0f;
+    pdfsim_float w = pdfsim_float(min(p.viewport_width, 4194304u));
+    pdfsim_float h = pdfsim_float(min(p.viewport_height, 4194304u));
+    pdfsim_float x = floor(pdfsim_float(min(pixel.x, 4194304u)) + 0.5f + motion.x);
+    pdfsim_float y = floor(pdfsim_float(min(pixel.y, 4194304u)) + 0.5f + motion.y);
+    if (!(x >= -reach && y >= -reach && x < w + reach && y < h + reach)) return false;
+    previous_pixel = pdfsim_int2(pdfsim_int(x), pdfsim_int(y));
+    return true;
+}
+
+// The temporal test [RTXDI's temporal pass]: does the previous frame's surface `previous` (its
+// G-buffer at a candidate pixel) show the point that `current` shows now? The expected previous
+// depth is current.linear_depth + motion.z (pdfsim_bridge_motion_vector), so a camera moving
+// towards the surface does not read as a disocclusion; then pdfsim_accept_geometric with
+// p.temporal_normal_threshold and p.temporal_depth_threshold (relative to the larger depth).
+PDFSIM_FUNC pdfsim_bool pdfsim_temporal_surface_match(PdfsimSurfaceInfo current, pdfsim_float3 motion,
+                                                     PdfsimSurfaceInfo previous, PdfsimParams p)
+{
+    PdfsimSurfaceInfo expected = current;
+    expected.linear_depth = current.linear_depth + motion.z;  // non-finite or <= 0 rejects
+    return pdfsim_accept_geometric(expected, previous, p.temporal_normal_threshold, p.temporal_depth_threshold) >= 0.5f;
+}
+
+// Offset of the search's candidate `index` from the reprojected pixel: 0 -> (0, 0); then the 8
+// pixels of ring 1 (Chebyshev distance 1), then the 16 of ring 2; within a ring the walk starts at
+// position `rotation` (mod the ring's size), so a random rotation prefers no direction. Indices
+// beyond ring PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS give (0, 0).
+PDFSIM_FUNC pdfsim_int2 pdfsim_temporal_search_offset(pdfsim_uint index, pdfsim_uint rotation)
+{
+    pdfsim_uint outer = 2u * PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS + 1u;
+    if (index == 0u || index >= outer * outer) return pdfsim_int2(0, 0);
+    pdfsim_uint ring = 1u;
+    for (pdfsim_uint r = 1u; r < PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS; ++r)
+        if (index >= (2u * r + 1u) * (2u * r + 1u)) ring = r + 1u;
+    pdfsim_uint inner = 2u * ring - 1u;
+    pdfsim_uint k = (index - inner * inner + rotation % (8u * ring)) % (8u * ring);  // position on the ring
+    pdfsim_uint side = k / (2u * ring);
+    pdfsim_int t = pdfsim_int(k % (2u * ring));
+    pdfsim_int rr = pdfsim_int(ring);
+    // The four sides of the square ring, each 2 r long, counter-clockwise from (-r, -r).
+    if (side == 0u) return pdfsim_int2(-rr + t, -rr);
+    if (side == 1u) return pdfsim_int2(rr, -rr + t);
+    if (side == 2u) return pdfsim_int2(rr - t, rr);
+    return pdfsim_int2(-rr, rr - t);
+}
+
+// Finds the pixel's history in the previous frame, through the bridge:
+//  1. motion = pdfsim_bridge_motion_vector(pixel, surface); the reprojected pixel
+//     (pdfsim_reprojected_pixel);
+//  2. the previous G-buffer there (pdfsim_bridge_load_surface(.., true, ..)) against the expected
+//     previous depth and the normal (pdfsim_temporal_surface_match);
+//  3. when it fails: the (2r+1)^2 - 1 pixels around it, ring by ring (pdfsim_temporal_search_offset,
+//     r = p.temporal_search_radius, rotation from the reprojection random stream), until one passes:
+//     at most 1 + 8 r (r + 1) surfaces (9 at the default r = 1). The search is what keeps a pixel
+//     whose reprojection lands one pixel across an edge (rounding, sub-pixel motion) from reading
+//     as a disocclusion;
+//  4. the history (pdfsim_bridge_load_history) at the pixel that passed.
+// Not found (a disocclusion): no candidate passed, the motion was not finite or off screen, or the
+// history could not be loaded. Uses the reprojection random stream.
+PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface surface, pdfsim_uint2 pixel, PdfsimParams p)
+{
+    PdfsimTemporalHistory hist;
+    hist.found = false;
+    hist.pixel = pdfsim_int2(-1, -1);
+    hist.surface = surface;
+    hist.reservoir = pdfsim_reservoir_empty();
+    hist.lobe = pdfsim_lobe_state_reset();
+    hist.surfaces_loaded = 0u;
+    pdfsim_float3 motion = pdfsim_bridge_motion_vector(pdfsim_int2(pixel), surface);
+    pdfsim_int2 centre = pdfsim_int2(-1, -1);
+    if (!pdfsim_reprojected_pixel(pixel, motion, p, centre)) return hist;
+    PdfsimSurfaceInfo info = pdfsim_bridge_surface_info(surface);
+    pdfsim_uint radius = min(p.temporal_search_radius, PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS);
+    pdfsim_uint candidates = (2u * radius + 1u) * (2u * radius + 1u);
+    PdfsimRng rng = pdfsim_rng_init(pixel, p.frame_index, PDFSIM_RNG_STREAM_REPROJECTION);
+    pdfsim_uint rotation = pdfsim_rng_next_u32(rng);
+    pdfsim_int w = pdfsim_int(min(p.viewport_width, 4194304u));
+    pdfsim_int h = pdfsim_int(min(p.viewport_height, 4194304u));
+    pdfsim_uint limit = (2u * PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS + 1u) * (2u * PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS + 1u);
+    for (pdfsim_uint i = 0u; i < limit; ++i)
+    {
+        if (i >= candidates) break;
+        pdfsim_int2 q = centre + pdfsim_temporal_search_offset(i, rotation);
+        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
+        PdfsimBridgeSurface prev = surface;
+        hist.surfaces_loaded += 1u;
+        if (!pdfsim_bridge_load_surface(q, true, prev)) continue;
+        if (!pdfsim_temporal_surface_match(info, motion, pdfsim_bridge_surface_info(prev), p)) continue;
+        PdfsimReservoir r = pdfsim_reservoir_empty();
+        PdfsimLobeState l = pdfsim_lobe_state_reset();
+        if (!pdfsim_bridge_load_history(q, r, l)) return hist;  // the surface matches but its history is gone
+        hist.found = true;
+        hist.pixel = q;
+        hist.surface = prev;
+        hist.reservoir = pdfsim_reservoir_sanitize(r);
+        hist.lobe = pdfsim_lobe_state_sanitize(l);
+        return hist;
+    }
+    return hist;
+}
+
+// Merges a history into `current` (from initial sampling) [Bitterli 2020]. The engine decides
+// nothing here: `history` comes from pdfsim_temporal_reproject (or the engine's own reprojection);
+// history_input.history_valid = false or history.found = false is a disocclusion: the reservoir is the
+// current one and the lobe state restarts from pdfsim_lobe_state_reset(). Otherwise:
 //  - the history's M is capped at p.history_cap * max(current M, 1) [RTXDI];
 //  - the moving-light reduction exp(lambda (dot - 1)) of the history lobe compares the direction
 //    from the previous surface to the history's light sample in the previous and the current
@@ -36,30 +166,26 @@ struct PdfsimTemporalResult
 //    light pose;
 //  - the lobe state advances with this frame's estimator sample (pdfsim_lobe_state_update).
 // Uses the temporal random stream.
-PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_resampling(PdfsimReservoir current, PdfsimBridgeSurface surface,
-                                                           PdfsimBridgeSurface previous_surface, PdfsimTemporalInput history_input,
-                                                           pdfsim_uint2 pixel, PdfsimParams p)
+PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, PdfsimBridgeSurface surface,
+                                                      PdfsimTemporalHistory history, PdfsimTemporalInput history_input,
+                                                      pdfsim_uint2 pixel, PdfsimParams p)
 {
     PdfsimRng rng = pdfsim_rng_init(pixel, p.frame_index, PDFSIM_RNG_STREAM_TEMPORAL);
     PdfsimTemporalResult res;
     current = pdfsim_reservoir_sanitize(current);
     res.reservoir = current;
-    res.lobe = pdfsim_lobe_state_sanitize(history_input.history_lobe);
-    res.disoccluded = !history_input.history_valid;
-    if (history_input.history_valid)
-    {
-        PdfsimSurfaceInfo a = pdfsim_bridge_surface_info(surface);
-        PdfsimSurfaceInfo b = pdfsim_bridge_surface_info(previous_surface);
-        res.disoccluded = pdfsim_accept_geometric(a, b, p.normal_threshold, p.depth_threshold) < 0.5f;
-    }
+    res.lobe = pdfsim_lobe_state_sanitize(history.lobe);
+    res.disoccluded = !(history_input.history_valid && history.found);
+    res.previous_pixel = res.disoccluded ? pdfsim_int2(-1, -1) : history.pixel;
     if (res.disoccluded)
     {
         res.lobe = pdfsim_lobe_state_reset();
         pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);
         return res;
     }
+    PdfsimBridgeSurface previous_surface = history.surface;
 
-    PdfsimReservoir h = pdfsim_reservoir_sanitize(history_input.history);
+    PdfsimReservoir h = pdfsim_reservoir_sanitize(history.reservoir);
     pdfsim_reservoir_cap_m(h, pdfsim_sanitize_weight(p.history_cap) * max(current.M, 1.0f));
     pdfsim_bool h_has = h.light_id != PDFSIM_INVALID_LIGHT;
     if (h_has)
@@ -98,6 +224,24 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_resampling(PdfsimReservoir curr
     res.reservoir = r;
     pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);
     return res;
+}
+
+// The temporal stage: pdfsim_temporal_reproject (skipped when temporal_input.history_valid is false), then
+// pdfsim_temporal_merge. The engine supplies only the motion vectors, the previous G-buffer and
+// the previous frame's reservoirs and lobe states through the bridge; the disocclusion decision
+// and the lobe reset happen here.
+PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_resampling(PdfsimReservoir current, PdfsimBridgeSurface surface,
+                                                           PdfsimTemporalInput temporal_input, pdfsim_uint2 pixel, PdfsimParams p)
+{
+    PdfsimTemporalHistory history;
+    history.found = false;
+    history.pixel = pdfsim_int2(-1, -1);
+    history.surface = surface;
+    history.reservoir = pdfsim_reservoir_empty();
+    history.lobe = pdfsim_lobe_state_reset();
+    history.surfaces_loaded = 0u;
+    if (temporal_input.history_valid) history = pdfsim_temporal_reproject(surface, pixel, p);
+    return pdfsim_temporal_merge(current, surface, history, temporal_input, pixel, p);
 }
 
 #endif  // PDFSIM_TEMPORAL_RESAMPLING_H

@@ -370,7 +370,12 @@ inline pdfsim::PdfsimParams adversarial_params(Rng& r)
     if (r.coin(0.1)) p.viewport_width = any_uint(r);
     if (r.coin(0.1)) p.viewport_height = any_uint(r);
     if (r.coin(0.1)) p.reserved0 = r.u32();
-    if (r.coin(0.1)) p.reserved1 = r.u32();
+    if (r.coin(0.5)) p.temporal_search_radius = r.below(4);
+    else if (r.coin(0.1)) p.temporal_search_radius = any_uint(r);
+    f(p.temporal_normal_threshold);
+    f(p.temporal_depth_threshold);
+    if (r.coin(0.1)) p.reserved2 = r.u32();
+    if (r.coin(0.1)) p.reserved3 = r.u32();
     return p;
 }
 
@@ -515,7 +520,7 @@ inline std::string hx(const pdfsim::PdfsimParams& p)
     std::uint32_t w[sizeof(pdfsim::PdfsimParams) / 4];
     std::memcpy(w, &p, sizeof(w));
     std::string s = "params{";
-    for (int i = 0; i < 28; ++i) s += fmt(i ? ",%08x" : "%08x", w[i]);
+    for (int i = 0; i < int(sizeof(w) / 4); ++i) s += fmt(i ? ",%08x" : "%08x", w[i]);
     return s + "}";
 }
 

@@ -61,7 +61,10 @@ bool documented_valid(const PdfsimParams& p)
            p.estimator_cap <= PDFSIM_LOBE_MAX_COUNT - 1.0f && fin(p.history_cap) && p.history_cap >= 0.0f &&
            p.initial_candidates >= 1u && p.initial_candidates <= PDFSIM_MAX_INITIAL_CANDIDATES &&
            p.spatial_samples <= PDFSIM_MAX_SPATIAL_SAMPLES && fin(p.spatial_radius) && p.spatial_radius >= 1.0f &&
-           p.estimator_sample <= PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
+           p.estimator_sample <= PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT &&
+           p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS && fin(p.temporal_normal_threshold) &&
+           p.temporal_normal_threshold >= -1.0f && p.temporal_normal_threshold <= 1.0f && fin(p.temporal_depth_threshold) &&
+           p.reserved2 == 0u && p.reserved3 == 0u;
 }
 
 }  // namespace
@@ -90,6 +93,9 @@ TEST_CASE("adversarial: validate_params accepts the defaults and in-range variat
         p.spatial_samples = rng.below(17);
         p.spatial_radius = float(1.0 + 100.0 * rng.uniform());
         p.estimator_sample = rng.below(2);
+        p.temporal_search_radius = rng.below(PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS + 1u);
+        p.temporal_normal_threshold = float(2.0 * rng.uniform() - 1.0);
+        p.temporal_depth_threshold = float(2.0 * rng.uniform() - 0.5);
         p.frame_index = rng.u32();
         p.viewport_width = rng.u32();
         p.viewport_height = rng.u32();
@@ -116,6 +122,8 @@ TEST_CASE("adversarial: validate_params rejects out-of-range enum, count and ran
         ADV_BAD_F(estimator_cap, 0x42700000u /* 60 */), ADV_BAD_F(estimator_cap, 0x00000000u /* 0 */),
         ADV_BAD_F(history_cap, 0xbf800000u /* -1 */),
         ADV_BAD_F(spatial_radius, 0x3f000000u /* 0.5 */), ADV_BAD_F(spatial_radius, 0x80000000u /* -0 */),
+        ADV_BAD_U(temporal_search_radius, 3u), ADV_BAD_U(temporal_search_radius, 0xffffffffu),
+        ADV_BAD_F(temporal_normal_threshold, 0x3fc00000u /* 1.5 */), ADV_BAD_F(temporal_normal_threshold, 0xbf800001u /* -1 - ulp */),
     });
 }
 
@@ -126,7 +134,8 @@ TEST_CASE("adversarial: validate_params rejects NaN and Inf in every float field
         ADV_NONFINITE(albedo_threshold), ADV_NONFINITE(lin_min_roughness), ADV_NONFINITE(lin_min_distance),
         ADV_NONFINITE(vmf_alpha), ADV_NONFINITE(vmf_beta), ADV_NONFINITE(hard_threshold),
         ADV_NONFINITE(hybrid_count_scale), ADV_NONFINITE(estimator_cap), ADV_NONFINITE(moving_light_lambda),
-        ADV_NONFINITE(history_cap), ADV_NONFINITE(spatial_radius),
+        ADV_NONFINITE(history_cap), ADV_NONFINITE(spatial_radius), ADV_NONFINITE(temporal_normal_threshold),
+        ADV_NONFINITE(temporal_depth_threshold),
     });
 }
 
@@ -138,7 +147,8 @@ TEST_CASE("adversarial: validate_params rejects 0/1 fields outside {0, 1} and no
         ADV_BAD_U(large_sharpness_approx, 2u), ADV_BAD_U(large_sharpness_approx, 0xffffffffu),
         ADV_BAD_U(visibility_reuse, 2u), ADV_BAD_U(visibility_reuse, 0xffffffffu),
         ADV_BAD_U(reserved0, 1u), ADV_BAD_U(reserved0, 0xffffffffu),
-        ADV_BAD_U(reserved1, 1u), ADV_BAD_U(reserved1, 0xffffffffu),
+        ADV_BAD_U(reserved2, 1u), ADV_BAD_U(reserved2, 0xffffffffu),
+        ADV_BAD_U(reserved3, 1u), ADV_BAD_U(reserved3, 0x80000000u),
     });
 }
 

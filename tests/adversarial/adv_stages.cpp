@@ -26,7 +26,7 @@ struct PdfsimBridgeSurface
 struct Calls
 {
     std::uint32_t load_surface = 0, surface_info = 0, sample_light = 0, target = 0, sample_vector = 0, visible = 0,
-                  load_reservoir = 0, load_lobe = 0;
+                  load_reservoir = 0, load_lobe = 0, motion_vector = 0, load_history = 0;
     std::uint32_t load_outside_viewport = 0, load_centre = 0;
 };
 struct State
@@ -39,6 +39,10 @@ struct State
     pdfsim_uint2 centre{0u, 0u};
     std::uint32_t vw = 0, vh = 0;
     Calls calls;
+    // What the temporal stage's history loads return (pdfsim_bridge_load_history) and the motion.
+    PdfsimReservoir history{};
+    PdfsimLobeState history_lobe{};
+    pdfsim_float3 motion{0.0f};
 };
 State g;
 
@@ -163,6 +167,23 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PdfsimLobeState& lo
     return !r.coin(g.fail);
 }
 
+pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2, PdfsimBridgeSurface)
+{
+    ++g.calls.motion_vector;
+    return g.motion;
+}
+
+pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PdfsimReservoir& reservoir, PdfsimLobeState& lobe)
+{
+    ++g.calls.load_history;
+    if (pixel.x < 0 || pixel.y < 0 || std::uint32_t(pixel.x) >= g.vw || std::uint32_t(pixel.y) >= g.vh) ++g.calls.load_outside_viewport;
+    adv::Rng r = source(mix(mix(8, std::uint32_t(pixel.x)), std::uint32_t(pixel.y)));
+    reservoir = g.history;  // written even when the call fails
+    lobe = g.history_lobe;
+    return !r.coin(g.fail);
+}
+
+
 }  // namespace adv_bridge
 
 using namespace pdfsim;
@@ -280,30 +301,38 @@ PdfsimTemporalResult run_temporal(StageChecks& F, adv::Rng& rng, const PdfsimPar
     begin_call(rng, p, pixel);
     adv::Rng sr(rng.next());
     PdfsimBridgeSurface surface = adv_bridge::make_surface(sr);
-    PdfsimBridgeSurface previous = sr.coin(0.5) ? surface : adv_bridge::make_surface(sr);
-    PdfsimTemporalInput ti;
+    // The history the bridge hands out at whatever pixel the reprojection chooses.
     switch (rng.below(3))
     {
-    case 0: ti.history = adv::garbage_reservoir(rng); break;
-    case 1: ti.history = adv::valid_reservoir(rng); break;
+    case 0: g.history = adv::garbage_reservoir(rng); break;
+    case 1: g.history = adv::valid_reservoir(rng); break;
     default:
-        ti.history = current;
-        ti.history.M = float(rng.below(400));
+        g.history = current;
+        g.history.M = float(rng.below(400));
         break;
     }
-    ti.history_lobe = adv::garbage_lobe(rng);
+    g.history_lobe = adv::garbage_lobe(rng);
+    // Motion: none, sub-pixel to a few pixels, or hostile (NaN, Inf, huge, denormal).
+    switch (rng.below(3))
+    {
+    case 0: g.motion = pdfsim_float3(0.0f); break;
+    case 1: g.motion = pdfsim_float3(float(8.0 * (rng.uniform() - 0.5)), float(8.0 * (rng.uniform() - 0.5)), float(rng.uniform() - 0.5)); break;
+    default: g.motion = adv::any_vec3(rng); break;
+    }
+    PdfsimTemporalInput ti;
     ti.history_valid = rng.coin(0.8);
     ti.estimator_dir = rng.coin(0.3) ? adv::any_vec3(rng) : est_dir;
     ti.estimator_weight = rng.coin(0.3) ? adv::any_float(rng) : est_w;
     ++F.temp_empty.inputs;
     ++F.temp_calls.inputs;
-    PdfsimTemporalResult res = pdfsim_temporal_resampling(current, surface, previous, ti, pixel, p);
+    PdfsimTemporalResult res = pdfsim_temporal_resampling(current, surface, ti, pixel, p);
     Failures& F_main = current_garbage ? (res.disoccluded ? F.temp_garbage_dis : F.temp_garbage) : F.temp;
     ++F_main.inputs;
     auto in = [&] {
         return " " + hx(p) + adv::fmt(" pixel=(%u,%u) seed=%llx det=%d host=%.2f fail=%.2f", pixel.x, pixel.y,
                                       (unsigned long long)g.call_seed, int(g.deterministic), g.hostility, g.fail) +
-               " current=" + hx(current) + " history=" + hx(ti.history) + " history_lobe=" + hx(ti.history_lobe) +
+               " current=" + hx(current) + " history=" + hx(g.history) + " history_lobe=" + hx(g.history_lobe) +
+               " motion=" + hx(g.motion) +
                adv::fmt(" valid=%d", int(ti.history_valid)) + " est_dir=" + hx(ti.estimator_dir) + " est_w=" + hx(ti.estimator_weight) +
                " out=" + hx(res.reservoir) + " lobe=" + hx(res.lobe) + adv::fmt(" disoccluded=%d", int(res.disoccluded)) + calls_str();
     };
@@ -327,10 +356,35 @@ PdfsimTemporalResult run_temporal(StageChecks& F, adv::Rng& rng, const PdfsimPar
     ADV_EXPECT(F.temp_empty, res.reservoir.light_id != PDFSIM_INVALID_LIGHT || res.reservoir.W == 0.0f || !current_keeps_rule,
                "an empty reservoir (PDFSIM_INVALID_LIGHT) with W > 0" + in());
     const auto& c = g.calls;
+    // The reprojection loads at most the (2r+1)^2 window of previous surfaces, r = min(radius, 2),
+    // each inside the viewport, and the history once; nothing at all without history.
+    const std::uint32_t r = std::min(p.temporal_search_radius, PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS);
+    const std::uint32_t window = (2u * r + 1u) * (2u * r + 1u);
     ADV_EXPECT(F.temp_calls,
-               c.surface_info <= 2u && c.sample_vector <= 2u && c.target <= 3u && c.visible == 0u && c.sample_light == 0u &&
-                   c.load_surface == 0u && c.load_reservoir == 0u && c.load_lobe == 0u,
+               c.surface_info <= 1u + window && c.sample_vector <= 2u && c.target <= 3u && c.visible == 0u && c.sample_light == 0u &&
+                   c.load_surface <= window && c.motion_vector <= 1u && c.load_history <= 1u && c.load_reservoir == 0u &&
+                   c.load_lobe == 0u && c.load_outside_viewport == 0u,
                "bridge calls" + in());
+    if (!ti.history_valid)
+        ADV_EXPECT(F.temp_calls, c.load_surface == 0u && c.motion_vector == 0u && c.load_history == 0u,
+                   "the previous frame was read although history_valid = false" + in());
+    if (res.disoccluded)
+        ADV_EXPECT(F_main, res.previous_pixel.x == -1 && res.previous_pixel.y == -1, "disoccluded but previous_pixel set" + in());
+    else
+    {
+        ADV_EXPECT(F_main, c.load_history == 1u, "history merged without pdfsim_bridge_load_history" + in());
+        ADV_EXPECT(F_main,
+                   res.previous_pixel.x >= 0 && res.previous_pixel.y >= 0 && std::uint32_t(res.previous_pixel.x) < p.viewport_width &&
+                       std::uint32_t(res.previous_pixel.y) < p.viewport_height,
+                   "previous_pixel outside the viewport" + in());
+        // Within r pixels (Chebyshev) of floor(pixel + 0.5 + motion), in float as the shader does
+        // it (at millions of pixels a double sum can round to the other side of an integer).
+        const double cx = std::floor(float(pixel.x) + 0.5f + g.motion.x);
+        const double cy = std::floor(float(pixel.y) + 0.5f + g.motion.y);
+        if (pixel.x < (1u << 22) && pixel.y < (1u << 22))
+            ADV_EXPECT(F_main, std::abs(res.previous_pixel.x - cx) <= r + 0.5 && std::abs(res.previous_pixel.y - cy) <= r + 0.5,
+                       "previous_pixel farther than the search radius from the reprojected pixel" + in());
+    }
     return res;
 }
 

@@ -45,3 +45,11 @@ bool pdfsim_bridge_load_lobe_state(int2 pixel, out PdfsimLobeState l)
     l = pdfsim_lobe_state_unpack(g_lobes[pixel.y * g.params.viewport_width + pixel.x]);
     return true;
 }
+// The temporal pass's inputs (unused by the README's spatial pass): a static camera, no history.
+float3 pdfsim_bridge_motion_vector(int2 pixel, PdfsimBridgeSurface s) { return float3(0.0, 0.0, 0.0); }
+bool pdfsim_bridge_load_history(int2 pixel, out PdfsimReservoir r, out PdfsimLobeState l)
+{
+    r = pdfsim_reservoir_empty();
+    l = pdfsim_lobe_state_reset();
+    return false;
+}

@@ -10,6 +10,11 @@ pdfsim_add_catch_test(pdfsim_end_to_end_tests LABEL cpu
     SOURCES test_end_to_end.cpp
     LIBS pdfsim_cpu_scene)
 
+# Temporal reprojection with a moving camera: the stage's disocclusions against the geometry.
+pdfsim_add_catch_test(pdfsim_reprojection_tests LABEL cpu
+    SOURCES test_reprojection.cpp
+    LIBS pdfsim_cpu_scene)
+
 # The demo's command line: a tiny run succeeds and writes images; bad arguments exit 2.
 add_test(NAME "e2e: pdfsim_cpu_frame command line"
     COMMAND "${CMAKE_COMMAND}"

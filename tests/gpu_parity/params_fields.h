@@ -30,4 +30,8 @@
     PARAMS_STORE((O) + 24u, (P).viewport_width); \
     PARAMS_STORE((O) + 25u, (P).viewport_height); \
     PARAMS_STORE((O) + 26u, (P).reserved0); \
-    PARAMS_STORE((O) + 27u, (P).reserved1)
+    PARAMS_STORE((O) + 27u, (P).temporal_search_radius); \
+    PARAMS_STORE((O) + 28u, PARAMS_BITS((P).temporal_normal_threshold)); \
+    PARAMS_STORE((O) + 29u, PARAMS_BITS((P).temporal_depth_threshold)); \
+    PARAMS_STORE((O) + 30u, (P).reserved2); \
+    PARAMS_STORE((O) + 31u, (P).reserved3)

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // tests/gpu_parity/params_layout.comp - reads a PdfsimParams from the push constants and from a
-// storage buffer and writes every field back by name (words 0..27: push constant, 28..55:
+// storage buffer and writes every field back by name (words 0..31: push constant, 32..63:
 // buffer), so the host can compare the layout field by field.
 #include "pdfsim/pdfsim.glsl"
 #include "params_fields.h"
@@ -17,5 +17,5 @@ layout(push_constant) uniform ParamsPush { PdfsimParams params; } pc;
 void main()
 {
     PARAMS_WRITE_FIELDS(pc.params, 0u);
-    PARAMS_WRITE_FIELDS(params_buf, 28u);
+    PARAMS_WRITE_FIELDS(params_buf, 32u);
 }

@@ -1,6 +1,6 @@
 // tests/gpu_parity/params_layout.hlsl - HLSL twin of params_layout.comp: PdfsimParams as a push
 // constant (ConstantBuffer, see docs/toolchain notes) and as a structured buffer element, every
-// field written back by name (words 0..27: push constant, 28..55: buffer).
+// field written back by name (words 0..31: push constant, 32..63: buffer).
 #include "pdfsim/pdfsim.hlsli"
 #include "params_fields.h"
 
@@ -23,5 +23,5 @@ void main()
     PdfsimParams p = pc.params;  // a copy, as passed to the pdfsim functions
     PARAMS_WRITE_FIELDS(p, 0u);
     PdfsimParams b = params_buf[0];
-    PARAMS_WRITE_FIELDS(b, 28u);
+    PARAMS_WRITE_FIELDS(b, 32u);
 }

@@ -215,6 +215,9 @@ PDFSIM_FUNC PdfsimParams parity_stage_params(pdfsim_uint row)
     p.moving_light_lambda = parity_pick_lambda((b >> 18u) & 7u);
     p.viewport_width = ((b >> 21u) & 1u) != 0u ? 12u : 16u;
     p.viewport_height = 16u;
+    p.temporal_search_radius = (b >> 23u) & 3u;  // 3 tests the clamp
+    pdfsim_uint dt = (b >> 25u) & 3u;
+    p.temporal_depth_threshold = dt == 0u ? 0.1f : (dt == 1u ? 0.02f : (dt == 2u ? 0.0f : 0.5f));
     return p;
 }
 PDFSIM_FUNC pdfsim_uint2 parity_stage_pixel(pdfsim_uint row)
@@ -346,7 +349,11 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_U(o + 24u, p.viewport_width);
         PARITY_STORE_U(o + 25u, p.viewport_height);
         PARITY_STORE_U(o + 26u, p.reserved0);
-        PARITY_STORE_U(o + 27u, p.reserved1);
+        PARITY_STORE_U(o + 27u, p.temporal_search_radius);
+        PARITY_STORE_X(o + 28u, p.temporal_normal_threshold);
+        PARITY_STORE_X(o + 29u, p.temporal_depth_threshold);
+        PARITY_STORE_U(o + 30u, p.reserved2);
+        PARITY_STORE_U(o + 31u, p.reserved3);
         break;
     }
     // ---- reservoir.h (reservoir r: id u4, f8..13; second reservoir: id u5, f14..19) ----
@@ -591,28 +598,24 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
     }
     case 84u:
     {
-        // History from the scene buffer at the pixel itself (valid unless u4 bit 8 is set);
-        // estimator sample f0..2, f3; history lobe overridden by the row when u4 bit 9 is set.
+        // The whole temporal stage: reprojection through the bridge's motion vectors, the search,
+        // the history load and the merge (history allowed unless u4 bit 8 is set); estimator
+        // sample f0..2, f3.
         pdfsim_uint2 px = parity_stage_pixel(row);
         PdfsimBridgeSurface s;
         pdfsim_bool ok = pdfsim_bridge_load_surface(pdfsim_int2(px), false, s);
         PARITY_STORE_U(o, parity_bool(ok));
         if (!ok) break;
-        PdfsimBridgeSurface sp;
         PdfsimTemporalInput ti;
-        ti.history = pdfsim_reservoir_empty();
-        ti.history_valid = pdfsim_bridge_load_surface(pdfsim_int2(px), true, sp);
-        if (!ti.history_valid) sp = s;
-        ti.history_valid = ti.history_valid && pdfsim_bridge_load_reservoir(pdfsim_int2(px), ti.history);
-        if (!pdfsim_bridge_load_lobe_state(pdfsim_int2(px), ti.history_lobe)) ti.history_lobe = pdfsim_lobe_state_reset();
-        if (((parity_u(row, 4u) >> 8u) & 1u) != 0u) ti.history_valid = false;
-        if (((parity_u(row, 4u) >> 9u) & 1u) != 0u) ti.history_lobe = parity_lobe(row, 16u);
+        ti.history_valid = ((parity_u(row, 4u) >> 8u) & 1u) == 0u;
         ti.estimator_dir = parity_f3(row, 0u);
         ti.estimator_weight = parity_f(row, 3u);
-        PdfsimTemporalResult tr = pdfsim_temporal_resampling(parity_stage_reservoir(row), s, sp, ti, px, parity_stage_params(row));
+        PdfsimTemporalResult tr = pdfsim_temporal_resampling(parity_stage_reservoir(row), s, ti, px, parity_stage_params(row));
         parity_out_reservoir(o + 1u, tr.reservoir);
         parity_out_lobe(o + 8u, tr.lobe);
         PARITY_STORE_U(o + 13u, parity_bool(tr.disoccluded));
+        PARITY_STORE_U(o + 14u, pdfsim_uint(tr.previous_pixel.x));
+        PARITY_STORE_U(o + 15u, pdfsim_uint(tr.previous_pixel.y));
         break;
     }
 #endif
@@ -630,6 +633,87 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_F(o + 9u, sr.acceptance_sum);
         break;
     }
+    case 97u:
+    {
+        // The merge alone with a history an engine would hand it: the previous surface and the
+        // scene buffer's reservoir and lobe at the pixel itself (found unless u4 bit 8 is set;
+        // history lobe from the row when u4 bit 9 is set); estimator sample f0..2, f3.
+        pdfsim_uint2 px = parity_stage_pixel(row);
+        PdfsimBridgeSurface s;
+        pdfsim_bool ok = pdfsim_bridge_load_surface(pdfsim_int2(px), false, s);
+        PARITY_STORE_U(o, parity_bool(ok));
+        if (!ok) break;
+        PdfsimTemporalHistory th;
+        th.pixel = pdfsim_int2(px);
+        th.surfaces_loaded = 1u;
+        th.surface = s;
+        th.found = pdfsim_bridge_load_surface(pdfsim_int2(px), true, th.surface);
+        if (!th.found) th.surface = s;
+        th.reservoir = pdfsim_reservoir_empty();
+        th.lobe = pdfsim_lobe_state_reset();
+        th.found = pdfsim_bridge_load_history(pdfsim_int2(px), th.reservoir, th.lobe) && th.found;
+        if (((parity_u(row, 4u) >> 8u) & 1u) != 0u) th.found = false;
+        if (((parity_u(row, 4u) >> 9u) & 1u) != 0u) th.lobe = parity_lobe(row, 16u);
+        PdfsimTemporalInput ti;
+        ti.history_valid = true;
+        ti.estimator_dir = parity_f3(row, 0u);
+        ti.estimator_weight = parity_f(row, 3u);
+        PdfsimTemporalResult tr = pdfsim_temporal_merge(parity_stage_reservoir(row), s, th, ti, px, parity_stage_params(row));
+        parity_out_reservoir(o + 1u, tr.reservoir);
+        parity_out_lobe(o + 8u, tr.lobe);
+        PARITY_STORE_U(o + 13u, parity_bool(tr.disoccluded));
+        PARITY_STORE_U(o + 14u, pdfsim_uint(tr.previous_pixel.x));
+        PARITY_STORE_U(o + 15u, pdfsim_uint(tr.previous_pixel.y));
+        break;
+    }
+    case 98u:
+    {
+        pdfsim_uint2 px = parity_stage_pixel(row);
+        PdfsimBridgeSurface s;
+        pdfsim_bool ok = pdfsim_bridge_load_surface(pdfsim_int2(px), false, s);
+        PARITY_STORE_U(o, parity_bool(ok));
+        if (!ok) break;
+        PdfsimTemporalHistory th = pdfsim_temporal_reproject(s, px, parity_stage_params(row));
+        PARITY_STORE_U(o + 1u, parity_bool(th.found));
+        PARITY_STORE_U(o + 2u, pdfsim_uint(th.pixel.x));
+        PARITY_STORE_U(o + 3u, pdfsim_uint(th.pixel.y));
+        PARITY_STORE_U(o + 4u, th.surfaces_loaded);
+        parity_out_reservoir(o + 5u, th.reservoir);
+        parity_out_lobe(o + 12u, th.lobe);
+        parity_out_v3(o + 17u, th.surface.position);
+        break;
+    }
+#endif
+#if defined(PARITY_PART_ALL) || PARITY_PART == 1
+    // ---- temporal reprojection helpers on raw row values ----
+    case 99u:
+    {
+        pdfsim_int2 q = pdfsim_int2(0, 0);
+        pdfsim_bool ok = pdfsim_reprojected_pixel(pdfsim_uint2(parity_u(row, 0u) % 40u, parity_u(row, 1u)), parity_f3(row, 0u),
+                                                  parity_stage_params(row), q);
+        PARITY_STORE_U(o, parity_bool(ok));
+        PARITY_STORE_U(o + 1u, pdfsim_uint(q.x));
+        PARITY_STORE_U(o + 2u, pdfsim_uint(q.y));
+        break;
+    }
+    case 100u:
+    {
+        PdfsimParams p = parity_stage_params(row);
+        p.temporal_normal_threshold = parity_f(row, 15u);
+        p.temporal_depth_threshold = parity_f(row, 16u);
+        PARITY_STORE_U(o, parity_bool(pdfsim_temporal_surface_match(parity_surface(row, 0u, 8u), parity_f3(row, 12u),
+                                                                    parity_surface(row, 4u, 10u), p)));
+        PARITY_STORE_U(o + 1u, parity_bool(pdfsim_temporal_surface_match(parity_surface(row, 0u, 8u), pdfsim_float3(0.0f, 0.0f, 0.0f),
+                                                                        parity_surface(row, 0u, 8u), pdfsim_params_default())));
+        break;
+    }
+    case 101u:
+    {
+        pdfsim_int2 off = pdfsim_temporal_search_offset(parity_u(row, 0u) % 30u, parity_u(row, 1u));
+        PARITY_STORE_U(o, pdfsim_uint(off.x));
+        PARITY_STORE_U(o + 1u, pdfsim_uint(off.y));
+        break;
+    }
 #endif
 #if defined(PARITY_PART_ALL) || PARITY_PART == 4
     case 86u:
@@ -642,16 +726,11 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_U(o, parity_bool(ok));
         if (!ok) break;
         PdfsimInitialResult ir = pdfsim_initial_sampling(s, px, p);
-        PdfsimBridgeSurface sp;
         PdfsimTemporalInput ti;
-        ti.history = pdfsim_reservoir_empty();
-        ti.history_valid = pdfsim_bridge_load_surface(pdfsim_int2(px), true, sp);
-        if (!ti.history_valid) sp = s;
-        ti.history_valid = ti.history_valid && pdfsim_bridge_load_reservoir(pdfsim_int2(px), ti.history);
-        if (!pdfsim_bridge_load_lobe_state(pdfsim_int2(px), ti.history_lobe)) ti.history_lobe = pdfsim_lobe_state_reset();
+        ti.history_valid = true;
         ti.estimator_dir = ir.estimator_dir;
         ti.estimator_weight = ir.estimator_weight;
-        PdfsimTemporalResult tr = pdfsim_temporal_resampling(ir.reservoir, s, sp, ti, px, p);
+        PdfsimTemporalResult tr = pdfsim_temporal_resampling(ir.reservoir, s, ti, px, p);
         PdfsimSpatialResult sr = pdfsim_spatial_resampling(tr.reservoir, s, tr.lobe, px, p);
         parity_out_reservoir(o + 1u, sr.reservoir);
         PARITY_STORE_U(o + 8u, sr.neighbors_used);

@@ -179,4 +179,27 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLo
     return true;
 }
 
+// Motion back to the previous frame: the previous camera sat 0.37 pixels to the left, so a point
+// lay 0.37 pixels further right last frame (depth unchanged: the shift is sideways). A per-pixel
+// term of -0.5 .. +1 pixels moves some reprojections across a pixel border or the step's edge
+// (x = 10), so the search runs; two pixels send non-finite and off-screen motion.
+pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2 pixel, PdfsimBridgeSurface surface)
+{
+    if (pixel.x == 7 && pixel.y == 13) return pdfsim_float3(pdfsim_asfloat(0x7fc00000u), 0.0f, 0.0f);
+    if (pixel.x == 4 && pixel.y == 12) return pdfsim_float3(1e30f, 0.0f, 0.0f);
+    pdfsim_float jitter = 0.5f * pdfsim_float((pixel.x * 3 + pixel.y * 5) % 4 - 1);
+    return pdfsim_float3(0.37f + jitter, 0.0f, 0.01f * surface.position.x);  // z: a small depth change, well inside 10 %
+}
+
+// The previous frame's reservoir and lobe state come from the same scene buffer as the current
+// frame's (bit 0 of the flags: available; a missing lobe state reads as reset).
+pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir, PDFSIM_OUT(PdfsimLobeState) lobe)
+{
+    lobe = pdfsim_lobe_state_reset();
+    if (!pdfsim_bridge_load_reservoir(pixel, reservoir)) return false;
+    PdfsimLobeState l = pdfsim_lobe_state_reset();
+    if (pdfsim_bridge_load_lobe_state(pixel, l)) lobe = l;
+    return true;
+}
+
 #endif

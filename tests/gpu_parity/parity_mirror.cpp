@@ -580,6 +580,11 @@ const std::vector<FunctionInfo>& functions()
         {94, "pdfsim_comparison_similarity", "heuristics", kRel, kUnitFloor, all_rows},
         {95, "pdfsim_acceptance_with_lobes (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, nullptr, acceptance_dispatch_beta},
         {96, "pdfsim_heuristic_uses_lobes", "heuristics", kRel, kRelOnly, all_rows},
+        {97, "pdfsim_temporal_merge", "stages", kRel, kUnitFloor, all_rows},
+        {98, "pdfsim_temporal_reproject", "stages", kRel, kUnitFloor, all_rows},
+        {99, "pdfsim_reprojected_pixel", "temporal helpers", kRel, kRelOnly, all_rows},
+        {100, "pdfsim_temporal_surface_match", "temporal helpers", kRel, kRelOnly, all_rows},
+        {101, "pdfsim_temporal_search_offset", "temporal helpers", kRel, kRelOnly, all_rows},
     };
     return list;
 }

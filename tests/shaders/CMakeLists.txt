@@ -19,7 +19,8 @@ set(_pdfsim_hdr_bridge_headers bridge initial_sampling temporal_resampling spati
 set(_pdfsim_hdr_bridge_functions
     pdfsim_bridge_load_surface pdfsim_bridge_surface_info pdfsim_bridge_sample_light
     pdfsim_bridge_target pdfsim_bridge_sample_vector pdfsim_bridge_visible
-    pdfsim_bridge_load_reservoir pdfsim_bridge_load_lobe_state)
+    pdfsim_bridge_load_reservoir pdfsim_bridge_load_lobe_state
+    pdfsim_bridge_motion_vector pdfsim_bridge_load_history)
 
 set(_gen "${CMAKE_CURRENT_BINARY_DIR}/generated")
 set(_spv_dir "${CMAKE_CURRENT_BINARY_DIR}/spv")

@@ -85,4 +85,25 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLo
 }
 #endif
 
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_motion_vector
+pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2 pixel, PdfsimBridgeSurface surface)
+{
+    return pdfsim_float3(0.25f * pdfsim_float(pixel.x & 3), -0.5f, 0.1f * surface.position.z);
+}
+#endif
+
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_load_history
+pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir, PDFSIM_OUT(PdfsimLobeState) lobe)
+{
+    reservoir = pdfsim_reservoir_empty();
+    reservoir.light_id = pdfsim_uint(pixel.y) & 1u;
+    reservoir.target = 2.0f;
+    reservoir.W = 0.5f;
+    reservoir.M = 4.0f;
+    lobe = pdfsim_lobe_state_reset();
+    lobe.count = pdfsim_float(pixel.y & 7);
+    return pixel.x >= 1;
+}
+#endif
+
 #endif

@@ -77,6 +77,15 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2, PdfsimLobeState& lobe)
     return false;
 }
 
+// No camera motion and no history through the bridge (the temporal stage is not run here).
+pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2, PdfsimBridgeSurface) { return glm::vec3(0.0f); }
+pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2, PdfsimReservoir& reservoir, PdfsimLobeState& lobe)
+{
+    reservoir = pdfsim_reservoir_empty();
+    lobe = pdfsim_lobe_state_reset();
+    return false;
+}
+
 }  // namespace initial_scene
 
 namespace {

@@ -1,4 +1,4 @@
-// Unbiasedness of pdfsim_temporal_resampling's MIS (pairwise modes) and its history M cap, on
+// Unbiasedness of pdfsim_temporal_merge's MIS (the merge of pdfsim_temporal_resampling) (pairwise modes) and its history M cap, on
 // the 1D toy (tests/statistics/toy_model.hpp) run through the real stage with a C++ bridge.
 //
 // Scene: the current surface (pixel's surface this frame, current light pose) has the target
@@ -90,13 +90,24 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2, PdfsimLobeState& lobe)
     return false;
 }
 
+// The test hands the history to pdfsim_temporal_merge itself (the merge's MIS is what is tested;
+// the reprojection has its own tests in tests/core and tests/end_to_end).
+pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2, PdfsimBridgeSurface) { return glm::vec3(0.0f); }
+pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2, PdfsimReservoir& reservoir, PdfsimLobeState& lobe)
+{
+    reservoir = pdfsim_reservoir_empty();
+    lobe = pdfsim_lobe_state_reset();
+    return false;
+}
+
+
 }  // namespace temporal_scene
 
 namespace {
 constexpr long long kTrials = 200000;
 }
 
-TEST_CASE("statistics: pdfsim_temporal_resampling MIS is unbiased across supports and caps the history M",
+TEST_CASE("statistics: pdfsim_temporal_merge MIS is unbiased across supports and caps the history M",
           "[statistics]")
 {
     using namespace temporal_scene;
@@ -132,15 +143,20 @@ TEST_CASE("statistics: pdfsim_temporal_resampling MIS is unbiased across support
             for (long long t = 0; t < kTrials; ++t)
             {
                 p.frame_index = static_cast<std::uint32_t>(t);
+                PdfsimTemporalHistory hist;
+                hist.found = true;
+                hist.pixel = glm::ivec2(5, 7);
+                hist.surface = prev;
+                hist.surfaces_loaded = 1u;
+                hist.reservoir = toy::ris(kHistory, 4, toy::Source::uniform, rng);
+                hist.reservoir.M = c.m_h;
+                hist.lobe = pdfsim_lobe_state_reset();
                 PdfsimTemporalInput in;
-                in.history = toy::ris(kHistory, 4, toy::Source::uniform, rng);
-                in.history.M = c.m_h;
-                in.history_lobe = pdfsim_lobe_state_reset();
                 in.history_valid = true;
                 in.estimator_dir = glm::vec3(0.0f, 0.0f, 1.0f);
                 in.estimator_weight = 1.0f;
                 PdfsimReservoir current = toy::ris(g_current, c.m_c, toy::Source::uniform, rng);
-                PdfsimTemporalResult res = pdfsim_temporal_resampling(current, cur, prev, in, glm::uvec2(5u, 7u), p);
+                PdfsimTemporalResult res = pdfsim_temporal_merge(current, cur, hist, in, glm::uvec2(5u, 7u), p);
                 if (res.disoccluded) ++disoccluded;
                 if (res.reservoir.M != m_expected) ++bad_m;
                 acc.add(toy::centre_estimate(res.reservoir));

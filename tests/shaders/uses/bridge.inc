@@ -16,4 +16,7 @@
     acc_u += pdfsim_bridge_load_reservoir(px, r) ? 8u : 0u;
     acc_u += pdfsim_bridge_load_lobe_state(px, l) ? 16u : 0u;
     acc_f += r.W + l.count;
+    acc_f += pdfsim_bridge_motion_vector(px, s).y;
+    acc_u += pdfsim_bridge_load_history(px, r, l) ? 32u : 0u;
+    acc_f += r.M + l.weight;
 }

@@ -7,13 +7,14 @@
     PdfsimPackedLobeState pl;
     pl.data = pdfsim_uint2(p.frame_index, p.viewport_width);
     acc_u += pr.data.x + pr.data.w + pl.data.x + p.initial_candidates + p.spatial_samples + p.visibility_reuse;
-    acc_u += p.estimator_sample + p.viewport_height + p.reserved0 + p.reserved1 + p.large_sharpness_approx;
+    acc_u += p.estimator_sample + p.viewport_height + p.reserved0 + p.temporal_search_radius + p.reserved2 + p.reserved3 + p.large_sharpness_approx;
     acc_u += PDFSIM_HEURISTIC_NONE + PDFSIM_HEURISTIC_GEOMETRIC + PDFSIM_HEURISTIC_MATERIAL + PDFSIM_HEURISTIC_LIN;
     acc_u += PDFSIM_HEURISTIC_SIMILARITY + PDFSIM_HEURISTIC_HYBRID + PDFSIM_NORMALIZATION_INV_M;
     acc_u += PDFSIM_NORMALIZATION_PAIRWISE + PDFSIM_NORMALIZATION_PAIRWISE_SOFT + PDFSIM_ACCEPTANCE_SOFT;
     acc_u += PDFSIM_ACCEPTANCE_HARD + PDFSIM_HYBRID_COUNT_LOBE + PDFSIM_HYBRID_COUNT_RESERVOIR;
     acc_u += PDFSIM_ESTIMATOR_SAMPLE_SHARED + PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
-    acc_u += PDFSIM_MAX_INITIAL_CANDIDATES + PDFSIM_MAX_SPATIAL_SAMPLES;
+    acc_u += PDFSIM_MAX_INITIAL_CANDIDATES + PDFSIM_MAX_SPATIAL_SAMPLES + PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS;
+    acc_f += p.temporal_normal_threshold + p.temporal_depth_threshold;
     acc_f += p.normal_threshold + p.depth_threshold + p.roughness_threshold + p.albedo_threshold;
     acc_f += p.lin_min_roughness + p.lin_min_distance + p.vmf_alpha + p.vmf_beta + p.hard_threshold;
     acc_f += p.hybrid_count_scale + p.estimator_cap + p.moving_light_lambda + p.history_cap + p.spatial_radius;
