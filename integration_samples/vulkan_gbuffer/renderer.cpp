@@ -25,7 +25,7 @@ const char* pass_name(int pass) {
 }
 
 bool Renderer::is_ping_pong(uint32_t b) {
-    return b == VGB_B_GBUFFER || b == VGB_B_LOBES || b == VGB_B_RESERVOIRS;
+    return (b >= VGB_B_GBUFFER && b < VGB_B_GBUFFER + VGB_GBUFFER_PLANES) || b == VGB_B_LOBES || b == VGB_B_RESERVOIRS;
 }
 
 // ---- resources ----------------------------------------------------------------------------------
@@ -34,7 +34,7 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg) : ctx_(ctx), cfg_(cf
     pixels_ = cfg.width * cfg.height;
     const VkDeviceSize px = pixels_;
     // Per-pixel buffers (bytes per pixel in per_pixel_buffers()).
-    ensure_buffer(VGB_B_GBUFFER, px * 16 * VGB_GBUFFER_PLANES);
+    for (uint32_t p = 0; p < VGB_GBUFFER_PLANES; ++p) ensure_buffer(VGB_B_GBUFFER + p, px * 16);
     ensure_buffer(VGB_B_INITIAL, px * sizeof(PdfsimPackedReservoir));
     ensure_buffer(VGB_B_ESTIMATOR, px * 16);
     ensure_buffer(VGB_B_TEMPORAL, px * sizeof(PdfsimPackedReservoir));
@@ -111,6 +111,11 @@ Renderer::~Renderer() {
 }
 
 void Renderer::ensure_buffer(uint32_t binding, VkDeviceSize bytes) {
+    // Every binding covers its whole buffer, which the device must be able to address.
+    if (bytes > ctx_.props.limits.maxStorageBufferRange)
+        throw VulkanError("buffer for binding " + std::to_string(binding) + " needs " + std::to_string(bytes) +
+                          " bytes, more than this device's maxStorageBufferRange (" +
+                          std::to_string(ctx_.props.limits.maxStorageBufferRange) + "): use a smaller --width/--height or --vpls");
     const int halves = is_ping_pong(binding) ? 2 : 1;
     for (int h = 0; h < halves; ++h) {
         Buffer& b = buffers_[binding][h];
@@ -149,8 +154,8 @@ void Renderer::update_sets() {
         for (uint32_t b = 0; b < VGB_BINDING_COUNT; ++b) {
             // Set `half` sees half `half` as the current frame and the other as the previous one.
             uint32_t src = b, h = 0;
-            if (b == VGB_B_GBUFFER || b == VGB_B_LOBES || b == VGB_B_RESERVOIRS) h = half;
-            if (b == VGB_B_GBUFFER_PREV) src = VGB_B_GBUFFER, h = 1 - half;
+            if (is_ping_pong(b)) h = half;
+            if (b >= VGB_B_GBUFFER_PREV && b < VGB_B_GBUFFER_PREV + VGB_GBUFFER_PLANES) src = b - VGB_B_GBUFFER_PREV + VGB_B_GBUFFER, h = 1 - half;
             if (b == VGB_B_LOBES_PREV) src = VGB_B_LOBES, h = 1 - half;
             if (b == VGB_B_RESERVOIRS_PREV) src = VGB_B_RESERVOIRS, h = 1 - half;
             if (!buffers_[src][h].buffer) ensure_buffer(src, 16);  // scene arrays not uploaded yet
@@ -325,7 +330,7 @@ void Renderer::record_gbuffer(VkCommandBuffer cmd, uint32_t half) {
     vkCmdDraw(cmd, 3 * triangle_count_, 1, 0, 0);  // the vertex shader pulls triangle gl_VertexIndex / 3
     vkCmdEndRendering(cmd);
 
-    // Targets -> transfer source, then into plane i of this frame's G-buffer buffer.
+    // Targets -> transfer source, then each into its plane buffer of this frame's G-buffer.
     std::array<VkImageMemoryBarrier, VGB_GBUFFER_PLANES> to_copy{};
     for (uint32_t i = 0; i < VGB_GBUFFER_PLANES; ++i) {
         to_copy[i] = to_attachment[i];
@@ -338,11 +343,10 @@ void Renderer::record_gbuffer(VkCommandBuffer cmd, uint32_t half) {
                          nullptr, VGB_GBUFFER_PLANES, to_copy.data());
     for (uint32_t i = 0; i < VGB_GBUFFER_PLANES; ++i) {
         VkBufferImageCopy region{};
-        region.bufferOffset = VkDeviceSize(i) * pixels_ * 16;
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {cfg_.width, cfg_.height, 1};
         vkCmdCopyImageToBuffer(cmd, gbuffer_targets_[i].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               buffers_[VGB_B_GBUFFER][half].buffer, 1, &region);
+                               buffers_[VGB_B_GBUFFER + i][half].buffer, 1, &region);
     }
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT);

@@ -26,22 +26,30 @@ VGB_DECLARE(5, SceneMaterial, g_materials)
 VGB_DECLARE(6, SceneRectLight, g_lights)
 VGB_DECLARE(7, SceneVpl, g_vpls)
 VGB_DECLARE(8, SceneAliasEntry, g_alias)
-VGB_DECLARE(9, float4, g_gbuffer)
-VGB_DECLARE(10, float4, g_gbuffer_prev)
+VGB_DECLARE(9, float4, g_gbuffer0)
+VGB_DECLARE(10, float4, g_gbuffer1)
+VGB_DECLARE(11, float4, g_gbuffer2)
+VGB_DECLARE(12, float4, g_gbuffer3)
+VGB_DECLARE(13, float4, g_gbuffer4)
+VGB_DECLARE(14, float4, g_gbuffer_prev0)
+VGB_DECLARE(15, float4, g_gbuffer_prev1)
+VGB_DECLARE(16, float4, g_gbuffer_prev2)
+VGB_DECLARE(17, float4, g_gbuffer_prev3)
+VGB_DECLARE(18, float4, g_gbuffer_prev4)
 #ifndef VGB_READ_ONLY
-VGB_DECLARE(11, PdfsimPackedReservoir, g_initial)
-VGB_DECLARE(12, float4, g_estimator)
-VGB_DECLARE(13, PdfsimPackedReservoir, g_temporal)
-VGB_DECLARE(14, PdfsimPackedLobeState, g_lobes)
-VGB_DECLARE(15, PdfsimPackedLobeState, g_lobes_prev)
-VGB_DECLARE(16, PdfsimPackedReservoir, g_reservoirs)
-VGB_DECLARE(17, PdfsimPackedReservoir, g_reservoirs_prev)
-VGB_DECLARE(18, float4, g_beauty)
-VGB_DECLARE(19, float4, g_debug)
-VGB_DECLARE(20, float4, g_reference)
+VGB_DECLARE(19, PdfsimPackedReservoir, g_initial)
+VGB_DECLARE(20, float4, g_estimator)
+VGB_DECLARE(21, PdfsimPackedReservoir, g_temporal)
+VGB_DECLARE(22, PdfsimPackedLobeState, g_lobes)
+VGB_DECLARE(23, PdfsimPackedLobeState, g_lobes_prev)
+VGB_DECLARE(24, PdfsimPackedReservoir, g_reservoirs)
+VGB_DECLARE(25, PdfsimPackedReservoir, g_reservoirs_prev)
+VGB_DECLARE(26, float4, g_beauty)
+VGB_DECLARE(27, float4, g_debug)
+VGB_DECLARE(28, float4, g_reference)
 #endif
 // The literal slots above are VGB_B_* (frame_constants.h); register(u##b) needs literals.
-#if VGB_B_REFERENCE != 20 || VGB_B_GBUFFER != 9
+#if VGB_B_REFERENCE != 28 || VGB_B_GBUFFER != 9 || VGB_B_GBUFFER_PREV != 14 || VGB_B_INITIAL != 19
 #error "bridge.hlsl: binding numbers out of step with frame_constants.h"
 #endif
 

@@ -19,19 +19,21 @@
 #define VGB_B_LIGHTS 6           // SceneRectLight[]
 #define VGB_B_VPLS 7             // SceneVpl[]
 #define VGB_B_ALIAS 8            // SceneAliasEntry[]
-#define VGB_B_GBUFFER 9          // float4[4 * pixels]: this frame's G-buffer (4 planes, see gbuffer_layout.h)
-#define VGB_B_GBUFFER_PREV 10    // float4[4 * pixels]: the previous frame's
-#define VGB_B_INITIAL 11         // PdfsimPackedReservoir[pixels]: initial sampling's reservoir
-#define VGB_B_ESTIMATOR 12       // float4[pixels]: initial sampling's estimator sample (xyz dir, w weight)
-#define VGB_B_TEMPORAL 13        // PdfsimPackedReservoir[pixels]: after temporal resampling (spatial input)
-#define VGB_B_LOBES 14           // PdfsimPackedLobeState[pixels]: this frame's lobe states
-#define VGB_B_LOBES_PREV 15      // PdfsimPackedLobeState[pixels]: the previous frame's
-#define VGB_B_RESERVOIRS 16      // PdfsimPackedReservoir[pixels]: this frame's final reservoirs (shading, next history)
-#define VGB_B_RESERVOIRS_PREV 17 // PdfsimPackedReservoir[pixels]: the previous frame's (temporal history)
-#define VGB_B_BEAUTY 18          // float4[pixels]: linear radiance (W m^-2 sr^-1), a = 1
-#define VGB_B_DEBUG 19           // float4[2 * pixels]: debug views (VGB_DEBUG_*)
-#define VGB_B_REFERENCE 20       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
-#define VGB_BINDING_COUNT 21
+// The G-buffer planes (gbuffer_layout.h) have one buffer each, so no binding exceeds the 128 MiB
+// storage-buffer range of lavapipe even at 1920 x 1080 (5 planes in one buffer would be 166 MB).
+#define VGB_B_GBUFFER 9          // 9 .. 13: float4[pixels] per plane, this frame's G-buffer
+#define VGB_B_GBUFFER_PREV 14    // 14 .. 18: the previous frame's planes
+#define VGB_B_INITIAL 19         // PdfsimPackedReservoir[pixels]: initial sampling's reservoir
+#define VGB_B_ESTIMATOR 20       // float4[pixels]: initial sampling's estimator sample (xyz dir, w weight)
+#define VGB_B_TEMPORAL 21        // PdfsimPackedReservoir[pixels]: after temporal resampling (spatial input)
+#define VGB_B_LOBES 22           // PdfsimPackedLobeState[pixels]: this frame's lobe states
+#define VGB_B_LOBES_PREV 23      // PdfsimPackedLobeState[pixels]: the previous frame's
+#define VGB_B_RESERVOIRS 24      // PdfsimPackedReservoir[pixels]: this frame's final reservoirs (shading, next history)
+#define VGB_B_RESERVOIRS_PREV 25 // PdfsimPackedReservoir[pixels]: the previous frame's (temporal history)
+#define VGB_B_BEAUTY 26          // float4[pixels]: linear radiance (W m^-2 sr^-1), a = 1
+#define VGB_B_DEBUG 27           // float4[2 * pixels]: debug views (VGB_DEBUG_*)
+#define VGB_B_REFERENCE 28       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
+#define VGB_BINDING_COUNT 29
 
 // Debug planes (VGB_B_DEBUG, plane * pixels + pixel):
 //   plane 0: lobe axis xyz (unit, 0 when empty), w: vMF sharpness

@@ -61,10 +61,22 @@ PdfsimLobeState vgb_lobe_unpack(PdfsimPackedLobeState p) { return pdfsim_lobe_st
 // Shadow rays traced by this invocation (every bridge visibility call), for the rays-per-pixel count.
 VGB_GLOBAL pdfsim_uint g_vgb_rays = 0u;
 
-pdfsim_float4 vgb_gbuffer_plane(pdfsim_bool previous, pdfsim_uint plane, pdfsim_uint index)
+// One G-buffer plane (gbuffer_layout.h) at pixel index i of this or the previous frame.
+pdfsim_float4 vgb_gbuffer_plane(pdfsim_bool previous, pdfsim_uint plane, pdfsim_uint i)
 {
-    pdfsim_uint i = plane * vgb_pixel_count() + index;
-    return previous ? g_gbuffer_prev[i] : g_gbuffer[i];
+    if (previous)
+    {
+        if (plane == 0u) return g_gbuffer_prev0[i];
+        if (plane == 1u) return g_gbuffer_prev1[i];
+        if (plane == 2u) return g_gbuffer_prev2[i];
+        if (plane == 3u) return g_gbuffer_prev3[i];
+        return g_gbuffer_prev4[i];
+    }
+    if (plane == 0u) return g_gbuffer0[i];
+    if (plane == 1u) return g_gbuffer1[i];
+    if (plane == 2u) return g_gbuffer2[i];
+    if (plane == 3u) return g_gbuffer3[i];
+    return g_gbuffer4[i];
 }
 
 pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool previous_frame, PDFSIM_OUT(PdfsimBridgeSurface) surface)
