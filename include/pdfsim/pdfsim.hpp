@@ -39,8 +39,11 @@ static_assert(offsetof(PdfsimParams, temporal_normal_threshold) == 112, "PdfsimP
 static_assert(offsetof(PdfsimParams, temporal_depth_threshold) == 116, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, reserved3) == 124, "PdfsimParams layout");
 static_assert(sizeof(PdfsimPackedReservoir) == 16, "PdfsimPackedReservoir is 16 bytes per pixel");
-static_assert(sizeof(PdfsimPackedLobeState) == 8, "PdfsimPackedLobeState is 8 bytes per pixel");
-static_assert(alignof(PdfsimPackedReservoir) <= 16 && alignof(PdfsimPackedLobeState) <= 8, "packed alignment");
+static_assert(sizeof(PdfsimPackedLobeState) == 4, "PdfsimPackedLobeState is 4 bytes per pixel");
+static_assert(sizeof(PdfsimPackedLobeState8) == 8, "PdfsimPackedLobeState8 is 8 bytes per pixel");
+static_assert(alignof(PdfsimPackedReservoir) <= 16 && alignof(PdfsimPackedLobeState) <= 4 &&
+                  alignof(PdfsimPackedLobeState8) <= 8,
+              "packed alignment");
 }  // namespace pdfsim
 
 #endif  // PDFSIM_PDFSIM_HPP

@@ -561,13 +561,13 @@ struct BridgeState
     const Scene* scene = nullptr;
     const GBuffer* gbuffer = nullptr;
     const std::vector<PdfsimPackedReservoir>* reservoirs = nullptr;  // spatial inputs (temporal outputs)
-    const std::vector<PdfsimPackedLobeState>* lobes = nullptr;
+    const std::vector<PdfsimLobeState>* lobes = nullptr;  // as stored (store_lobe)
     std::uint64_t shadow_rays = 0;  // rays traced through pdfsim_bridge_visible
     // The previous frame, read by the temporal pass: its G-buffer (null: the camera did not move,
     // the previous G-buffer is `gbuffer`), its final reservoirs and its lobe states (null: none).
     const GBuffer* previous_gbuffer = nullptr;
     const std::vector<PdfsimPackedReservoir>* history = nullptr;
-    const std::vector<PdfsimPackedLobeState>* history_lobes = nullptr;
+    const std::vector<PdfsimLobeState>* history_lobes = nullptr;
     std::uint64_t previous_surface_loads = 0;  // pdfsim_bridge_load_surface(.., true, ..) calls
 };
 inline BridgeState& bridge_state()
@@ -682,7 +682,7 @@ inline pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PdfsimLobeSt
 {
     std::size_t i;
     if (!bridge_pixel_index(pixel, i) || !bridge_state().lobes) return false;
-    lobe = pdfsim_lobe_state_unpack((*bridge_state().lobes)[i]);
+    lobe = (*bridge_state().lobes)[i];
     return true;
 }
 
@@ -706,7 +706,7 @@ inline pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PdfsimReservoir
     std::size_t i;
     if (!st.history || !st.history_lobes || !bridge_pixel_index(pixel, i, true)) return false;
     reservoir = pdfsim_reservoir_unpack((*st.history)[i]);
-    lobe = pdfsim_lobe_state_unpack((*st.history_lobes)[i]);
+    lobe = (*st.history_lobes)[i];
     return true;
 }
 
@@ -797,12 +797,24 @@ struct RunConfig
     // estimator sample was added) instead of the updated ones, so the acceptance weights do not
     // depend on this frame's candidates. The stored lobes are updated as usual.
     bool spatial_uses_previous_lobes = false;
+    // Bytes per pixel of the stored lobe state: 4 (PdfsimPackedLobeState, the default), 8
+    // (PdfsimPackedLobeState8) or 0 (the float state itself, unpacked; the talk stored 16 bytes).
+    int lobe_bytes = 4;
     // Camera motion: frame f sees the scene from the camera moved by f * camera_step (world space,
     // scene units per frame; moved_camera). Every frame then has its own G-buffer with motion
     // vectors, and the temporal pass reprojects through them. `ref` describes frame 0's camera
     // only, so with motion the metrics are not meaningful. 0 (default): the static camera.
     glm::dvec3 camera_step{0.0};
 };
+
+// A lobe state as the lobe buffer holds it: the state after a round trip through the layout of
+// cfg.lobe_bytes (so the bridge and the next frame read exactly what that layout keeps).
+inline PdfsimLobeState store_lobe(const PdfsimLobeState& s, const RunConfig& cfg)
+{
+    if (cfg.lobe_bytes == 8) return pdfsim_lobe_state_unpack8(pdfsim_lobe_state_pack8(s));
+    if (cfg.lobe_bytes == 0) return pdfsim_lobe_state_sanitize(s);
+    return pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(s, cfg.params.vmf_alpha), cfg.params.vmf_alpha);
+}
 
 struct ShadedOutput
 {
@@ -870,13 +882,13 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
         }
     }
     std::vector<PdfsimPackedReservoir> history(n), temporal_out(n), final_out(n);
-    std::vector<PdfsimPackedLobeState> lobe_history(n), lobe_out(n);
+    std::vector<PdfsimLobeState> lobe_history(n), lobe_out(n);  // as stored: store_lobe(state, cfg)
     const PdfsimReservoir empty = pdfsim_reservoir_empty();
     const PdfsimLobeState reset = pdfsim_lobe_state_reset();
     for (std::size_t i = 0; i < n; ++i)
     {
         history[i] = pdfsim_reservoir_pack(empty);
-        lobe_history[i] = pdfsim_lobe_state_pack(reset);
+        lobe_history[i] = store_lobe(reset, cfg);
     }
     ShadedOutput* outs[2] = {&res.rpp1, &res.rpp2};
     const bool shade[2] = {cfg.shade_1rpp, cfg.shade_2rpp};
@@ -926,7 +938,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
                 if (!gbuffer.valid[i])
                 {
                     temporal_out[i] = pdfsim_reservoir_pack(empty);
-                    lobe_out[i] = pdfsim_lobe_state_pack(reset);
+                    lobe_out[i] = store_lobe(reset, cfg);
                     continue;
                 }
                 ++valid_pixel_frames;
@@ -943,11 +955,11 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
                 prev_px[i] = tr.previous_pixel;
                 if (!reservoir_finite(tr.reservoir) || !lobe_finite(tr.lobe)) ++res.nonfinite;
                 temporal_out[i] = pdfsim_reservoir_pack(tr.reservoir);
-                lobe_out[i] = pdfsim_lobe_state_pack(tr.lobe);
+                lobe_out[i] = store_lobe(tr.lobe, cfg);
             }
 
         // ---- pass 2: spatial resampling and shading
-        const std::vector<PdfsimPackedLobeState>& spatial_lobes = cfg.spatial_uses_previous_lobes ? lobe_history : lobe_out;
+        const std::vector<PdfsimLobeState>& spatial_lobes = cfg.spatial_uses_previous_lobes ? lobe_history : lobe_out;
         st.reservoirs = &temporal_out;
         st.lobes = &spatial_lobes;
         for (int y = 0; y < h; ++y)
@@ -966,7 +978,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
                 PdfsimReservoir r = pdfsim_reservoir_unpack(temporal_out[i]);
                 if (cfg.spatial)
                 {
-                    PdfsimLobeState lobe = pdfsim_lobe_state_unpack(spatial_lobes[i]);
+                    PdfsimLobeState lobe = spatial_lobes[i];
                     PdfsimSpatialResult sr = pdfsim_spatial_resampling(r, surf, lobe, pixel, p);
                     r = sr.reservoir;
                     used_sum += double(sr.neighbors_used);
@@ -1043,7 +1055,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
     {
         if (!last_gbuffer->valid[i]) continue;
         ++valid;
-        sharp += double(pdfsim_lobe_state_to_vmf(pdfsim_lobe_state_unpack(lobe_history[i])).sharpness);
+        sharp += double(pdfsim_lobe_state_to_vmf(lobe_history[i]).sharpness);
     }
     res.mean_lobe_sharpness = valid ? sharp / double(valid) : 0.0;
     const double pf = valid_pixel_frames ? 1.0 / double(valid_pixel_frames) : 0.0;

@@ -77,6 +77,19 @@ PDFSIM_FUNC PdfsimVmf pdfsim_comparison_lobe(PdfsimLobeState s, PdfsimParams p)
     return pdfsim_vmf_smooth(pdfsim_lobe_state_to_vmf(s), p.vmf_alpha);
 }
 
+// The comparison lobe straight from a 4-byte packed state: its axis and the stored smoothed
+// sharpness (the same lobe as pdfsim_comparison_lobe(pdfsim_lobe_state_unpack(packed,
+// p.vmf_alpha), p) up to float rounding, without unpacking the estimator state, fitting or
+// smoothing). What a pass that compares many neighbours reads per neighbour. Every bit pattern
+// gives a valid lobe (unit axis, sharpness in [0, p.vmf_alpha)).
+PDFSIM_FUNC PdfsimVmf pdfsim_comparison_lobe_unpack(PdfsimPackedLobeState packed, PdfsimParams p)
+{
+    PdfsimVmf l;
+    l.axis = pdfsim_unpack_oct(packed.data, PDFSIM_LOBE_AXIS_BITS);
+    l.sharpness = pdfsim_lobe_packed_sharpness((packed.data >> 20) & 127u, pdfsim_lobe_code_step(p.vmf_alpha));
+    return l;
+}
+
 // Similarity of two lobes that are already smoothed: exact, or the large-sharpness form when
 // p.large_sharpness_approx != 0. In [0, 1].
 PDFSIM_FUNC pdfsim_float pdfsim_comparison_similarity(PdfsimVmf smoothed_a, PdfsimVmf smoothed_b, PdfsimParams p)
@@ -97,6 +110,34 @@ PDFSIM_FUNC pdfsim_float pdfsim_accept_similarity(PdfsimVmf a, PdfsimVmf b, Pdfs
 {
     return pdfsim_vmf_acceptance(pdfsim_lobe_similarity(a, b, p), p.vmf_beta, p.acceptance == PDFSIM_ACCEPTANCE_HARD,
                                  p.hard_threshold);
+}
+
+// The acceptance weight of two comparison lobes: pdfsim_vmf_acceptance of
+// pdfsim_comparison_similarity under p (S^beta, or hard), in one pass for the exact form:
+// log S = log(A(2ka) A(2kb) / A(kd)^2) / 2 + (kd - ka - kb), S^beta = exp(beta log S), so no
+// square root, no exp of the exponent and no log of S are formed. The axes are trusted to be unit
+// (as pdfsim_comparison_lobe and pdfsim_comparison_lobe_unpack make them) and are not
+// renormalized; sharpnesses are clamped. Any input gives a value in [0, 1]. Equal to the
+// two-step form within float rounding amplified by beta (tests/core, tests/gpu_parity).
+PDFSIM_FUNC pdfsim_float pdfsim_comparison_acceptance(PdfsimVmf a, PdfsimVmf b, PdfsimParams p)
+{
+    pdfsim_bool hard = p.acceptance == PDFSIM_ACCEPTANCE_HARD;
+    if (p.large_sharpness_approx != 0u)
+        return pdfsim_vmf_acceptance(pdfsim_vmf_similarity_large_sharpness(a, b), p.vmf_beta, hard, p.hard_threshold);
+    pdfsim_float beta = (pdfsim_is_finite(p.vmf_beta) && p.vmf_beta > 0.0f) ? p.vmf_beta : 1.0f;
+    pdfsim_float ka = pdfsim_vmf_clamp_sharpness(a.sharpness);
+    pdfsim_float kb = pdfsim_vmf_clamp_sharpness(b.sharpness);
+    pdfsim_float kd = length(a.axis * ka + b.axis * kb);
+    pdfsim_float sum = kd + ka + kb;
+    pdfsim_float expo = sum > 0.0f ? -2.0f * ka * kb * pdfsim_one_minus_cos(a.axis, b.axis) / sum : 0.0f;
+    // kd <= ka + kb <= 2e6: finite and >= 0, so the unclamped A applies.
+    pdfsim_float akd = pdfsim_vmf_a_trusted(kd);
+    pdfsim_float log_s = 0.5f * log((pdfsim_vmf_a_trusted(2.0f * ka) / akd) * (pdfsim_vmf_a_trusted(2.0f * kb) / akd)) + expo;
+    // Identical lobes give exactly 1, as in pdfsim_vmf_similarity; S <= 1 always.
+    log_s = (expo == 0.0f && ka == kb) ? 0.0f : min(log_s, 0.0f);
+    pdfsim_float w = pdfsim_clamp_finite(exp(beta * log_s), 0.0f, 1.0f);
+    if (hard) return w > pdfsim_finite_or(p.hard_threshold, 0.5f) ? 1.0f : 0.0f;
+    return w;
 }
 
 // Blend factor of the hybrid: c = clamp((min(n_a, n_b) - 1) / N0, 0, 1) [talk; N0 = 20 2nd-hand].
@@ -135,28 +176,34 @@ PDFSIM_FUNC pdfsim_bool pdfsim_heuristic_uses_lobes(PdfsimParams p)
 }
 
 // The acceptance weight of neighbour b for pixel a under p.heuristic (PDFSIM_HEURISTIC_*), with
-// both comparison lobes supplied (pdfsim_comparison_lobe of a.lobe and b.lobe; they are read only
-// when pdfsim_heuristic_uses_lobes(p)). An unknown heuristic value accepts (weight 1). In [0, 1].
+// both comparison lobes supplied (pdfsim_comparison_lobe of a.lobe and b.lobe, or
+// pdfsim_comparison_lobe_unpack; they are read only when pdfsim_heuristic_uses_lobes(p)). The
+// lobes go through pdfsim_comparison_acceptance. The hybrid runs only the test its blend factor
+// needs: the geometric one alone at c = 0, the similarity alone at c = 1 (a converged pixel holds
+// count = estimator_cap + 1 = 21, so c = (21 - 1) / 20 = 1 at the defaults). An unknown heuristic value accepts
+// (weight 1). In [0, 1].
 PDFSIM_FUNC pdfsim_float pdfsim_acceptance_with_lobes(PdfsimNeighborInfo a, PdfsimNeighborInfo b, PdfsimVmf lobe_a,
                                                      PdfsimVmf lobe_b, PdfsimParams p)
 {
     pdfsim_uint h = p.heuristic;
     if (h == PDFSIM_HEURISTIC_NONE) return 1.0f;
+    if (h == PDFSIM_HEURISTIC_SIMILARITY) return pdfsim_comparison_acceptance(lobe_a, lobe_b, p);
+    if (h == PDFSIM_HEURISTIC_HYBRID)
+    {
+        pdfsim_bool use_m = p.hybrid_count == PDFSIM_HYBRID_COUNT_RESERVOIR;
+        pdfsim_float na = use_m ? a.reservoir_m : a.lobe.count;
+        pdfsim_float nb = use_m ? b.reservoir_m : b.lobe.count;
+        pdfsim_float c = pdfsim_hybrid_factor(na, nb, p.hybrid_count_scale);
+        pdfsim_float s = c > 0.0f ? pdfsim_comparison_acceptance(lobe_a, lobe_b, p) : 0.0f;
+        if (c >= 1.0f) return s;
+        pdfsim_float g = pdfsim_accept_geometric(a.surface, b.surface, p.normal_threshold, p.depth_threshold);
+        return pdfsim_accept_hybrid(g, s, c);
+    }
     pdfsim_float geo = pdfsim_accept_geometric(a.surface, b.surface, p.normal_threshold, p.depth_threshold);
     if (h == PDFSIM_HEURISTIC_GEOMETRIC) return geo;
     if (h == PDFSIM_HEURISTIC_MATERIAL)
         return geo * pdfsim_accept_material(a.surface, b.surface, p.roughness_threshold, p.albedo_threshold);
     if (h == PDFSIM_HEURISTIC_LIN) return pdfsim_accept_lin(a.surface, b.surface, b.connection_length, p);
-    if (pdfsim_heuristic_uses_lobes(p))
-    {
-        pdfsim_float s = pdfsim_vmf_acceptance(pdfsim_comparison_similarity(lobe_a, lobe_b, p), p.vmf_beta,
-                                               p.acceptance == PDFSIM_ACCEPTANCE_HARD, p.hard_threshold);
-        if (h == PDFSIM_HEURISTIC_SIMILARITY) return s;
-        pdfsim_bool use_m = p.hybrid_count == PDFSIM_HYBRID_COUNT_RESERVOIR;
-        pdfsim_float na = use_m ? a.reservoir_m : a.lobe.count;
-        pdfsim_float nb = use_m ? b.reservoir_m : b.lobe.count;
-        return pdfsim_accept_hybrid(geo, s, pdfsim_hybrid_factor(na, nb, p.hybrid_count_scale));
-    }
     return 1.0f;
 }
 

@@ -93,6 +93,8 @@ PDFSIM_FUNC pdfsim_float2 pdfsim_oct_encode(pdfsim_float3 v)
 }
 
 // Inverse of pdfsim_oct_encode; any input is clamped to [-1, 1]^2; the result is unit length.
+// |x| + |y| + |z| = 1 after the fold, so the length lies in [1/sqrt(3), 1]: a plain rsqrt
+// normalization cannot meet a zero, denormal or overflowing vector (no safe_normalize needed).
 PDFSIM_FUNC pdfsim_float3 pdfsim_oct_decode(pdfsim_float2 e)
 {
     pdfsim_float x = pdfsim_clamp_finite(e.x, -1.0f, 1.0f);
@@ -105,7 +107,8 @@ PDFSIM_FUNC pdfsim_float3 pdfsim_oct_decode(pdfsim_float2 e)
         x = ox;
         y = oy;
     }
-    return pdfsim_safe_normalize(pdfsim_float3(x, y, z), pdfsim_float3(0.0f, 0.0f, 1.0f));
+    pdfsim_float3 v = pdfsim_float3(x, y, z);
+    return v * pdfsim_rsqrt(dot(v, v));
 }
 
 // Unit vector -> 2 x `bits` bits (bits in 2..16): x in the low bits, y above it. Each

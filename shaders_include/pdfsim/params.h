@@ -108,8 +108,15 @@ struct PdfsimPackedReservoir
     pdfsim_uint4 data;
 };
 
-// One mean-direction estimator state as stored per pixel: 8 bytes (see direction_estimator.h).
+// One mean-direction estimator state as stored per pixel: 4 bytes (see direction_estimator.h;
+// pack and unpack with pdfsim_lobe_state_pack/unpack, never read the bits directly).
 struct PdfsimPackedLobeState
+{
+    pdfsim_uint data;
+};
+
+// The same state in the 8-byte layout (finer axis, weight sum kept): pdfsim_lobe_state_pack8/unpack8.
+struct PdfsimPackedLobeState8
 {
     pdfsim_uint2 data;
 };

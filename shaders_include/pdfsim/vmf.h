@@ -54,6 +54,17 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_a(pdfsim_float k)
     return k / (-pdfsim_expm1(-2.0f * k));
 }
 
+// A(k) for a k already known to be finite and >= 0 (no clamp): the series
+// 1/2 + k/2 + k^2/6 - k^4/90 + k^6/945 below k = 1/4 (truncation below 2e-9 relative), k / (1 -
+// exp(-2k)) above (no cancellation there: 1 - exp(-1/2) = 0.39). One exp and no second
+// polynomial, for the comparison's inner loop; within 3e-7 relative of A (tests/core).
+PDFSIM_FUNC pdfsim_float pdfsim_vmf_a_trusted(pdfsim_float k)
+{
+    pdfsim_float k2 = k * k;
+    pdfsim_float series = 0.5f + k * 0.5f + k2 * (1.0f / 6.0f + k2 * (-1.0f / 90.0f + k2 * (1.0f / 945.0f)));
+    return k < 0.25f ? series : k / (1.0f - exp(-2.0f * k));
+}
+
 // log C(k) = log A(k) - k - log(2 pi): the log of the normalization, finite for every k.
 PDFSIM_FUNC pdfsim_float pdfsim_vmf_log_normalization(pdfsim_float k)
 {

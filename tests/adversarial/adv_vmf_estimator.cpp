@@ -331,8 +331,9 @@ TEST_CASE("adversarial: direction_estimator.h states", "[adversarial][estimator]
 TEST_CASE("adversarial: direction_estimator.h packing", "[adversarial][estimator]")
 {
     adv::Rng rng(0xad0106);
-    Failures f_pw("pdfsim_lobe_pack_weight"), f_uw("pdfsim_lobe_unpack_weight"), f_p("pdfsim_lobe_state_pack"),
-        f_u("pdfsim_lobe_state_unpack");
+    Failures f_pw("pdfsim_lobe_pack_weight"), f_uw("pdfsim_lobe_unpack_weight"), f_p("pdfsim_lobe_state_pack8"),
+        f_u("pdfsim_lobe_state_unpack8"), f_p4("pdfsim_lobe_state_pack"), f_u4("pdfsim_lobe_state_unpack"),
+        f_c4("pdfsim_comparison_lobe_unpack");
     for (std::uint64_t i = 0; i < kN; ++i)
     {
         ++f_pw.inputs;
@@ -358,8 +359,8 @@ TEST_CASE("adversarial: direction_estimator.h packing", "[adversarial][estimator
 
         ++f_p.inputs;
         PdfsimLobeState s = adv::garbage_lobe(rng);
-        PdfsimPackedLobeState pk = pdfsim_lobe_state_pack(s);
-        PdfsimLobeState back = pdfsim_lobe_state_unpack(pk);
+        PdfsimPackedLobeState8 pk = pdfsim_lobe_state_pack8(s);
+        PdfsimLobeState back = pdfsim_lobe_state_unpack8(pk);
         std::string pr = lobe_problem(back);
         auto in2 = [&] { return std::string(" s=" + hx(s) + adv::fmt(" packed=(0x%08x,0x%08x) unpacked=", pk.data.x, pk.data.y) + hx(back)); };
         ADV_EXPECT(f_p, pr.empty(), pr + in2());
@@ -379,14 +380,43 @@ TEST_CASE("adversarial: direction_estimator.h packing", "[adversarial][estimator
             ADV_EXPECT(f_p, back.weight == 0.0f && adv::is_zero3(back.mean), "weight 0" + in2());
 
         ++f_u.inputs;
-        PdfsimPackedLobeState g;
+        PdfsimPackedLobeState8 g;
         g.data = pdfsim_uint2(rng.coin(0.2) ? adv::any_uint(rng) : rng.u32(), rng.coin(0.2) ? adv::any_uint(rng) : rng.u32());
-        PdfsimLobeState gu = pdfsim_lobe_state_unpack(g);
+        PdfsimLobeState gu = pdfsim_lobe_state_unpack8(g);
         pr = lobe_problem(gu);
         ADV_EXPECT(f_u, pr.empty(), pr + adv::fmt(" packed=(0x%08x,0x%08x) got=", g.data.x, g.data.y) + hx(gu));
+
+        // The 4-byte default layout, with hostile alphas too: a valid state back, a visible history
+        // kept visible, the count rounded to whole frames (clamped to 31).
+        ++f_p4.inputs;
+        float alpha = (i % 3 == 0) ? adv::any_float(rng) : float(1.0 + 999.0 * rng.uniform());
+        PdfsimPackedLobeState pk4 = pdfsim_lobe_state_pack(s, alpha);
+        PdfsimLobeState b4 = pdfsim_lobe_state_unpack(pk4, alpha);
+        pr = lobe_problem(b4);
+        auto in4 = [&] { return std::string(" s=" + hx(s) + " alpha=" + hx(alpha) + adv::fmt(" packed=0x%08x unpacked=", pk4.data) + hx(b4)); };
+        ADV_EXPECT(f_p4, pr.empty(), pr + in4());
+        ADV_EXPECT(f_p4, (ss.weight > 0.0f) == (b4.weight > 0.0f), "visibility of the history" + in4());
+        ADV_EXPECT(f_p4, std::fabs(b4.count - std::min(std::max(std::floor(ss.count + 0.5f), ss.weight > 0.0f ? 1.0f : 0.0f), 31.0f)) == 0.0f,
+                   "count" + in4());
+
+        ++f_u4.inputs;
+        PdfsimPackedLobeState g4;
+        g4.data = rng.coin(0.2) ? adv::any_uint(rng) : rng.u32();
+        PdfsimLobeState gu4 = pdfsim_lobe_state_unpack(g4, alpha);
+        pr = lobe_problem(gu4);
+        ADV_EXPECT(f_u4, pr.empty(), pr + adv::fmt(" packed=0x%08x alpha=", g4.data) + hx(alpha) + " got=" + hx(gu4));
+
+        ++f_c4.inputs;
+        PdfsimParams cp = pdfsim_params_default();
+        cp.vmf_alpha = alpha;
+        PdfsimVmf cl = pdfsim_comparison_lobe_unpack(g4, cp);
+        ADV_EXPECT(f_c4, valid_vmf(cl), adv::fmt(" packed=0x%08x alpha=", g4.data) + hx(alpha) + " got=" + hx(cl));
     }
     f_pw.report();
     f_uw.report();
     f_p.report();
     f_u.report();
+    f_p4.report();
+    f_u4.report();
+    f_c4.report();
 }

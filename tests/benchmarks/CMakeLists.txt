@@ -13,6 +13,19 @@ target_link_libraries(pdfsim_bench_cpu PRIVATE pdfsim::pdfsim pdfsim_warnings be
 add_test(NAME bench.cpu_smoke COMMAND pdfsim_bench_cpu --benchmark_min_time=0.01)
 set_tests_properties(bench.cpu_smoke PROPERTIES LABELS cpu TIMEOUT 300)
 
+# Bytes per pixel of the lobe state against the error they cost (docs/math.md, "Lobe state
+# packing"; scripts/lobe_layout_chart.py draws docs/lobe_layout.png from its CSV). The smoke test
+# runs it small: one seed, 10^4 pairs.
+if(NOT TARGET pdfsim_cpu_scene)
+    add_subdirectory("${PROJECT_SOURCE_DIR}/integration_samples/cpu_frame"
+                     "${CMAKE_CURRENT_BINARY_DIR}/cpu_frame")
+endif()
+add_executable(pdfsim_lobe_layout_study lobe_layout_study.cpp)
+target_link_libraries(pdfsim_lobe_layout_study PRIVATE pdfsim_cpu_scene pdfsim::pdfsim pdfsim_warnings)
+add_test(NAME bench.lobe_layout_smoke
+         COMMAND pdfsim_lobe_layout_study --seeds 1 --pairs 10000 --csv "${CMAKE_CURRENT_BINARY_DIR}/lobe_layout_smoke.csv")
+set_tests_properties(bench.lobe_layout_smoke PROPERTIES LABELS cpu TIMEOUT 300)
+
 if(DEFINED PDFSIM_GPU_TESTS AND NOT PDFSIM_GPU_TESTS)
     return()
 endif()

@@ -215,20 +215,23 @@ void BM_lobe_state_update(benchmark::State& state) {
 
 void BM_lobe_state_pack_unpack(benchmark::State& state) {
     const Inputs& d = inputs();
+    const float alpha = pdfsim_params_default().vmf_alpha;
     std::size_t i = 0;
     for (auto _ : state) {
-        PdfsimLobeState s = pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(d.lobe[i]));
+        PdfsimLobeState s = pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(d.lobe[i], alpha), alpha);
         benchmark::DoNotOptimize(s);
         i = (i + 1) & kMask;
     }
 }
 
-// The two halves on their own (the GPU kernel only unpacks; the estimator pass packs).
+// The two halves on their own (the estimator pass packs; the comparison reads
+// pdfsim_comparison_lobe_unpack instead of unpacking).
 void BM_lobe_state_pack(benchmark::State& state) {
     const Inputs& d = inputs();
+    const float alpha = pdfsim_params_default().vmf_alpha;
     std::size_t i = 0;
     for (auto _ : state) {
-        PdfsimPackedLobeState p = pdfsim_lobe_state_pack(d.lobe[i]);
+        PdfsimPackedLobeState p = pdfsim_lobe_state_pack(d.lobe[i], alpha);
         benchmark::DoNotOptimize(p);
         i = (i + 1) & kMask;
     }
@@ -236,12 +239,32 @@ void BM_lobe_state_pack(benchmark::State& state) {
 
 void BM_lobe_state_unpack(benchmark::State& state) {
     const Inputs& d = inputs();
+    const float alpha = pdfsim_params_default().vmf_alpha;
     std::vector<PdfsimPackedLobeState> packed;
-    for (const PdfsimLobeState& s : d.lobe) packed.push_back(pdfsim_lobe_state_pack(s));
+    for (const PdfsimLobeState& s : d.lobe) packed.push_back(pdfsim_lobe_state_pack(s, alpha));
     std::size_t i = 0;
     for (auto _ : state) {
-        PdfsimLobeState s = pdfsim_lobe_state_unpack(packed[i]);
+        PdfsimLobeState s = pdfsim_lobe_state_unpack(packed[i], alpha);
         benchmark::DoNotOptimize(s);
+        i = (i + 1) & kMask;
+    }
+}
+
+// What the neighbour loop runs per neighbour: the comparison lobe from the 4-byte state and the
+// fused S^beta against the pixel's own lobe.
+void BM_comparison_unpack_acceptance(benchmark::State& state) {
+    const Inputs& d = inputs();
+    const PdfsimParams p = pdfsim_params_default();
+    std::vector<PdfsimPackedLobeState> packed;
+    std::vector<PdfsimVmf> own;
+    for (std::size_t k = 0; k < d.lobe.size(); ++k) {
+        packed.push_back(pdfsim_lobe_state_pack(d.nb_b[k].lobe, p.vmf_alpha));
+        own.push_back(pdfsim_comparison_lobe(d.nb_a[k].lobe, p));
+    }
+    std::size_t i = 0;
+    for (auto _ : state) {
+        float a = pdfsim_comparison_acceptance(own[i], pdfsim_comparison_lobe_unpack(packed[i], p), p);
+        benchmark::DoNotOptimize(a);
         i = (i + 1) & kMask;
     }
 }
@@ -280,6 +303,7 @@ BENCHMARK(BM_lobe_state_update);
 BENCHMARK(BM_lobe_state_pack_unpack);
 BENCHMARK(BM_lobe_state_pack);
 BENCHMARK(BM_lobe_state_unpack);
+BENCHMARK(BM_comparison_unpack_acceptance);
 BENCHMARK(BM_reservoir_combine);
 BENCHMARK(BM_reservoir_pack_unpack);
 

@@ -3,8 +3,8 @@
 // (lavapipe when VK_DRIVER_FILES points at lvp_icd.x86_64.json).
 //
 // Per pixel, 8 neighbours on pdfsim_spatial_offset's golden-angle spiral (radius 30 px) are
-// tested with (a) pdfsim_accept_geometric on a G-buffer, (b) pdfsim_lobe_state_unpack +
-// pdfsim_accept_similarity on packed lobe states, (c) pdfsim_acceptance with
+// tested with (a) pdfsim_accept_geometric on a G-buffer, (b) pdfsim_comparison_lobe_unpack +
+// pdfsim_comparison_acceptance on 4-byte packed lobe states, (c) pdfsim_acceptance_with_lobes with
 // PDFSIM_HEURISTIC_HYBRID; the pass writes the sum of the acceptance weights per pixel. Each
 // variant is built from GLSL and from HLSL. Inputs: a small analytic scene (ground, wall, three
 // spheres, two spherical lights with shadows) rendered on the CPU into a G-buffer and into the
@@ -16,7 +16,8 @@
 // pass. The GPU results are checked against the same kernel compiled as C++ on a subsample of
 // pixels, and the program fails when the validation layer reports anything.
 //
-//   pdfsim_bench_gpu [--size WxH] [--repeats N]     defaults 1920x1080, 5
+//   pdfsim_bench_gpu [--size WxH] [--repeats N] [--history blocks|scattered]
+//   defaults 1920x1080, 5, blocks (see make_scene for the two history layouts)
 #include <pdfsim/pdfsim.hpp>
 
 #include "vk_compute.hpp"
@@ -41,9 +42,9 @@
 namespace bench_ref {
 using namespace pdfsim;
 const glm::uvec4* g_gbuffer = nullptr;
-const glm::uvec2* g_lobes = nullptr;
+const std::uint32_t* g_lobes = nullptr;
 inline pdfsim_uint4 bench_load_gbuffer(pdfsim_uint i) { return g_gbuffer[i]; }
-inline pdfsim_uint2 bench_load_lobe(pdfsim_uint i) { return g_lobes[i]; }
+inline pdfsim_uint bench_load_lobe(pdfsim_uint i) { return g_lobes[i]; }
 #include "shaders/neighbour_bench.h"
 }  // namespace bench_ref
 
@@ -58,10 +59,11 @@ struct Options {
     uint32_t width = 1920;
     uint32_t height = 1080;
     uint32_t repeats = 5;
+    bool scattered_history = false;
 };
 
 [[noreturn]] void usage(const char* msg) {
-    std::fprintf(stderr, "pdfsim_bench_gpu: %s\nusage: pdfsim_bench_gpu [--size WxH] [--repeats N]\n", msg);
+    std::fprintf(stderr, "pdfsim_bench_gpu: %s\nusage: pdfsim_bench_gpu [--size WxH] [--repeats N] [--history blocks|scattered]\n", msg);
     std::exit(2);
 }
 
@@ -75,7 +77,8 @@ Options parse(int argc, char** argv) {
             usage(("missing value for " + name).c_str());
         };
         if (a == "--help" || a == "-h") {
-            std::printf("usage: pdfsim_bench_gpu [--size WxH] [--repeats N]   (defaults 1920x1080, 5)\n");
+            std::printf("usage: pdfsim_bench_gpu [--size WxH] [--repeats N] [--history blocks|scattered]\n"
+                        "  (defaults 1920x1080, 5, blocks)\n");
             std::exit(0);
         } else if (a.rfind("--size", 0) == 0) {
             std::string v = value("--size");
@@ -92,6 +95,10 @@ Options parse(int argc, char** argv) {
             long n = std::strtol(v.c_str(), &end, 10);
             if (!end || *end != 0 || n < 1 || n > 1000) usage("--repeats must be in 1..1000");
             o.repeats = static_cast<uint32_t>(n);
+        } else if (a.rfind("--history", 0) == 0) {
+            std::string v = value("--history");
+            if (v != "blocks" && v != "scattered") usage("--history must be blocks or scattered");
+            o.scattered_history = v == "scattered";
         } else {
             usage(("unknown argument " + a).c_str());
         }
@@ -146,15 +153,18 @@ bool occluded(glm::vec3 p, glm::vec3 to_light, float dist) {
 
 struct SceneBuffers {
     std::vector<glm::uvec4> gbuffer;
-    std::vector<glm::uvec2> lobes;
+    std::vector<std::uint32_t> lobes;  // PdfsimPackedLobeState.data (4 bytes)
 };
 
 // Primary visibility from a pinhole camera, and per pixel the lobe state a converged estimator
 // would hold: the mean direction of the visible lights' solid angles, weighted by their
 // irradiance, shortened by each light's angular size, with a little estimator noise; pixels
-// that see no light keep the uniform lobe. About 10 % of the pixels have a short history
-// (count 0..20, as after disocclusion), the rest count 20.
-SceneBuffers make_scene(uint32_t width, uint32_t height) {
+// that see no light keep the uniform lobe. A converged estimator holds count 21 (the cap of 20,
+// then this frame's sample: pdfsim_lobe_state_update). About 10 % of the pixels have a short
+// history (count 0..20, as after a disocclusion): with `scattered` each pixel independently,
+// with `blocks` (the default) whole 16 x 16-pixel tiles with one count each, since a disocclusion
+// restarts a connected region together.
+SceneBuffers make_scene(uint32_t width, uint32_t height, bool scattered) {
     SceneBuffers sb;
     const size_t n = size_t(width) * height;
     sb.gbuffer.resize(n);
@@ -162,6 +172,11 @@ SceneBuffers make_scene(uint32_t width, uint32_t height) {
     std::mt19937 rng(12345u);
     std::normal_distribution<float> gauss(0.0f, 1.0f);
     std::uniform_real_distribution<float> uni(0.0f, 1.0f);
+    const uint32_t tiles_x = (width + 15) / 16, tiles_y = (height + 15) / 16;
+    std::vector<float> tile_count(size_t(tiles_x) * tiles_y, 21.0f);
+    for (float& c : tile_count)
+        if (uni(rng) < 0.1f) c = std::floor(uni(rng) * 21.0f);
+    const pdfsim::PdfsimParams defaults = pdfsim::pdfsim_params_default();
 
     const glm::vec3 eye(0.0f, 1.6f, -6.0f);
     const glm::vec3 forward = glm::normalize(glm::vec3(0.0f, 0.8f, 0.0f) - eye);
@@ -244,10 +259,13 @@ SceneBuffers make_scene(uint32_t width, uint32_t height) {
                     lobe.mean = noisy * (std::min(len, 0.9995f) / noisy_len);
                     lobe.weight = wsum * 20.0f;
                 }
-                lobe.count = uni(rng) < 0.1f ? std::floor(uni(rng) * 21.0f) : 20.0f;
+                if (scattered)
+                    lobe.count = uni(rng) < 0.1f ? std::floor(uni(rng) * 21.0f) : 21.0f;
+                else
+                    lobe.count = tile_count[size_t(y / 16) * tiles_x + x / 16];
                 if (!(lobe.weight > 0.0f)) lobe.mean = glm::vec3(0.0f);
             }
-            sb.lobes[i] = pdfsim::pdfsim_lobe_state_pack(lobe).data;
+            sb.lobes[i] = pdfsim::pdfsim_lobe_state_pack(lobe, defaults.vmf_alpha).data;
         }
     }
     return sb;
@@ -276,7 +294,7 @@ int main(int argc, char** argv) {
         const size_t n = size_t(W) * H;
 
         auto t0 = std::chrono::steady_clock::now();
-        SceneBuffers scene = make_scene(W, H);
+        SceneBuffers scene = make_scene(W, H, opt.scattered_history);
         double scene_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
         pdfsim::PdfsimParams params = pdfsim::pdfsim_params_default();
@@ -286,7 +304,7 @@ int main(int argc, char** argv) {
         params.viewport_width = W;
         params.viewport_height = H;
         params.frame_index = 7u;
-        static_assert(sizeof(params) == 112, "push constant block is one PdfsimParams");
+        static_assert(sizeof(params) <= 128, "push constant block is one PdfsimParams, within the 128-byte minimum");
 
         std::vector<Pipeline> pipes = {
             {"GLSL", 0, pdfsim_test::load_spirv(PDFSIM_BENCH_SPV_GLSL_0), {}, {}},
@@ -306,8 +324,8 @@ int main(int argc, char** argv) {
         std::printf("pdfsim_bench_gpu: neighbour rejection pass, %ux%u, %u neighbours, radius %.0f px\n", W, H,
                     bench_ref::BENCH_NEIGHBOURS, params.spatial_radius);
         std::printf("device: %s\n", vk.device_name().c_str());
-        std::printf("inputs: G-buffer %zu B/px, lobe states %zu B/px, output 4 B/px (scene built in %.2f s)\n",
-                    sizeof(glm::uvec4), sizeof(glm::uvec2), scene_s);
+        std::printf("inputs: G-buffer %zu B/px, lobe states %zu B/px, output 4 B/px, short histories %s (scene built in %.2f s)\n",
+                    sizeof(glm::uvec4), sizeof(pdfsim::PdfsimPackedLobeState), opt.scattered_history ? "scattered" : "in blocks", scene_s);
         std::fflush(stdout);
 
         // Warm-up: compiles each pipeline (hundreds of ms on lavapipe unless Mesa's cache has it).

@@ -1,5 +1,6 @@
-// tests/core/test_direction_estimator.cpp - direction_estimator.h: the ratio estimator of the
-// mean direction, occlusion, reset, the moving-light reduction, and the 8-byte packing.
+// tests/core/test_direction_estimator.cpp - direction_estimator.h: the mean-direction estimator
+// (unit weights), occlusion, reset, the moving-light reduction, the 4-byte default packing and
+// the 8-byte packing.
 //
 // Expected values: samples drawn here from known distributions in double (coretest::sample_vmf,
 // uniform sphere) with mean directions known in closed form (A3(k) mu for a vMF; c / 3 mu for
@@ -9,6 +10,7 @@
 
 #include <pdfsim/pdfsim.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -29,7 +31,8 @@ const float kInf = std::numeric_limits<float>::infinity();
 bool same_bits(glm::vec3 a, glm::vec3 b) { return std::memcmp(&a, &b, sizeof(a)) == 0; }
 
 // The estimator's contract (direction_estimator.h, pdfsim_lobe_state_update) in double:
-// shorten a history longer than cap to cap (weight scaled alike), then the weighted average.
+// shorten a history longer than cap to cap (weight scaled alike), then the average with unit
+// weights (a visible sample, w > 0, has weight 1).
 struct RefState
 {
     D3 mean{0, 0, 0};
@@ -44,6 +47,7 @@ struct RefState
         }
         if (w > 0.0)
         {
+            w = 1.0;
             mean = (mean * weight + coretest::normalized(dir) * w) * (1.0 / (weight + w));
             weight += w;
         }
@@ -105,59 +109,36 @@ TEST_CASE("core.estimator: converges to the mean direction of a vMF (weights 1)"
     }
 }
 
-TEST_CASE("core.estimator: converges to the weighted mean direction (random positive weights)", "[core][estimator]")
+TEST_CASE("core.estimator: unit weights: only visibility counts, not the weight's size", "[core][estimator]")
 {
-    // Directions d uniform on the sphere, weights w = g (1 + c dot(d, mu)), g ~ U(0.5, 1.5)
-    // independent, c = 0.9 (so w > 0). With x = dot(d, mu) uniform on [-1, 1]:
-    //   E[w d] = E[g] c E[x^2] mu = c / 3 mu,  E[w] = 1,  so the weighted mean is R = 0.3 mu.
-    // The estimator is the ratio sum w d / sum w of n samples, biased at O(1/n); the first-order
-    // (delta-method) bias along mu is (R Var(w) - Cov(w x, w)) / n with
-    //   Var(w) = E[g^2] (1 + c^2 / 3) - 1,  Cov(w x, w) = E[g^2] 2 c / 3 - c / 3,  E[g^2] = 13/12,
-    // i.e. -0.0079 at n = 30; perpendicular components have mean 0 by symmetry. Tolerance:
-    // 5 standard errors plus 1e-3 for the O(1/n^2) remainder (about 1e-4 here).
-    const double c = 0.9, n = 30;
-    const double eg2 = 13.0 / 12.0;
-    const double var_w = eg2 * (1.0 + c * c / 3.0) - 1.0;
-    const double cov = eg2 * 2.0 * c / 3.0 - c / 3.0;
-    const double R = c / 3.0;
-    const double expected_along = R + (R * var_w - cov) / n;
+    // Contract: every visible sample (weight > 0) has weight 1, so with any positive weights the
+    // estimate is the plain mean of the directions (computed here in double from the same float
+    // inputs), and the weight sum counts the visible samples. Directions from a vMF (k = 5, mean
+    // A3(5) mu = (coth 5 - 1/5) mu), weights log-uniform over 10^-3..10^3: a ratio estimator would
+    // give a different, weight-dependent mean.
     coretest::Rng rng(0xa11ce5u);
     const D3 mu = coretest::normalized(D3{0.3, -0.5, 0.8});
-    D3 t, b;
-    coretest::basis(mu, t, b);
-    const int pixels = 20000;
-    double s_a = 0, s_a2 = 0, s_t = 0, s_t2 = 0, worst_vs_ratio = 0;
-    for (int p = 0; p < pixels; ++p)
+    double worst = 0.0;
+    for (int p = 0; p < 2000; ++p)
     {
         PdfsimLobeState s = pdfsim_lobe_state_reset();
-        D3 wd{0, 0, 0};
-        double ws = 0;
-        for (int i = 0; i < int(n); ++i)
+        D3 sum{0, 0, 0};
+        int visible = 0;
+        for (int i = 0; i < 30; ++i)
         {
-            D3 d = coretest::uniform_sphere(rng);
-            double w = rng.uniform(0.5, 1.5) * (1.0 + c * coretest::dot(d, mu));
-            glm::vec3 df = coretest::to_f3(d);
-            float wf = float(w);
-            wd = wd + coretest::normalized(coretest::to_d3(df)) * double(wf);
-            ws += double(wf);
+            glm::vec3 df = coretest::to_f3(coretest::sample_vmf(mu, 5.0, rng));
+            float wf = (i % 5 == 2) ? 0.0f : float(rng.log_uniform(1e-3, 1e3));
+            if (wf > 0.0f)
+            {
+                sum = sum + coretest::normalized(coretest::to_d3(df));
+                ++visible;
+            }
             pdfsim_lobe_state_update(s, df, wf, 30.0f);
         }
-        worst_vs_ratio = std::max(worst_vs_ratio, max_abs_diff(s.mean, wd * (1.0 / ws)));
-        D3 m = coretest::to_d3(s.mean);
-        double along = coretest::dot(m, mu), across = coretest::dot(m, t);
-        s_a += along;
-        s_a2 += along * along;
-        s_t += across;
-        s_t2 += across * across;
+        worst = std::max(worst, max_abs_diff(s.mean, sum * (1.0 / visible)));
+        if (s.weight != float(visible)) FAIL("weight " << s.weight << " visible " << visible);
     }
-    double mean_a = s_a / pixels, mean_t = s_t / pixels;
-    double se_a = std::sqrt((s_a2 / pixels - mean_a * mean_a) / pixels);
-    double se_t = std::sqrt((s_t2 / pixels - mean_t * mean_t) / pixels);
-    std::printf("[core.estimator] weighted mean along mu: %.5f (closed form %.5f incl. bias %.5f, s.e. %.1e)\n", mean_a,
-                expected_along, expected_along - R, se_a);
-    CHECK(worst_vs_ratio < 5e-6);  // the float estimator is the ratio estimator of its inputs
-    CHECK(std::fabs(mean_a - expected_along) < 5.0 * se_a + 1e-3);
-    CHECK(std::fabs(mean_t) < 5.0 * se_t);
+    CHECK(worst < 5e-6);
 }
 
 TEST_CASE("core.estimator: with cap 20 it is the documented moving average", "[core][estimator]")
@@ -290,7 +271,7 @@ TEST_CASE("core.estimator: reset", "[core][estimator]")
     CHECK(r.mean.x == 0.0f);
     CHECK(r.mean.y == Approx(0.6).epsilon(1e-6));
     CHECK(r.mean.z == Approx(0.8).epsilon(1e-6));
-    CHECK(r.weight == 3.0f);
+    CHECK(r.weight == 1.0f);  // unit weights: one visible sample
     CHECK(r.count == 1.0f);
 }
 
@@ -343,7 +324,7 @@ TEST_CASE("core.estimator: moving-light factor exp(lambda (dot - 1)) and reduce"
         const PdfsimLobeState s0 = s;
         pdfsim_lobe_state_reduce(s, 0.25f);
         CHECK(s.count == 3.0f);
-        CHECK(s.weight == Approx(1.5).epsilon(1e-6));
+        CHECK(s.weight == Approx(3.0).epsilon(1e-6));  // 12 visible samples of unit weight, times 0.25
         CHECK(same_bits(s.mean, s0.mean));
         PdfsimLobeState one = s0;
         pdfsim_lobe_state_reduce(one, 1.0f);
@@ -369,11 +350,11 @@ TEST_CASE("core.estimator: moving-light factor exp(lambda (dot - 1)) and reduce"
         pdfsim_lobe_state_reduce(m, pdfsim_moving_light_factor(before, now, 1000.0f));
         double f = std::exp(-1000.0 * (1.0 - std::cos(r)));
         CHECK(m.count == Approx(12.0 * f).epsilon(1e-4));
-        CHECK(m.weight == Approx(6.0 * f).epsilon(1e-4));
+        CHECK(m.weight == Approx(12.0 * f).epsilon(1e-4));
     }
 }
 
-TEST_CASE("core.estimator: count and weight sum packing round trip", "[core][estimator]")
+TEST_CASE("core.estimator: 8-byte layout: count and weight sum round trip", "[core][estimator]")
 {
     // Count in quarter frames: error <= 1/8 frame on 0..31.75, exact on the quarter grid.
     // Weight: 6-bit exponent (2^-31 .. 2^31) and 3-bit rounded mantissa: relative error <= 1/16
@@ -387,7 +368,7 @@ TEST_CASE("core.estimator: count and weight sum packing round trip", "[core][est
         s.mean = glm::vec3(0.0f, 0.0f, 0.5f);
         s.count = float(rng.uniform(0.0, 31.75));
         s.weight = float(rng.log_uniform(0x1.0p-31, 4.0e9));
-        PdfsimLobeState o = pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(s));
+        PdfsimLobeState o = pdfsim_lobe_state_unpack8(pdfsim_lobe_state_pack8(s));
         worst_count = std::max(worst_count, std::fabs(double(o.count) - s.count));
         worst_w = std::max(worst_w, std::fabs(double(o.weight) / s.weight - 1.0));
         // The 9-bit code alone.
@@ -404,7 +385,7 @@ TEST_CASE("core.estimator: count and weight sum packing round trip", "[core][est
     {
         PdfsimLobeState s = pdfsim_lobe_state_reset();
         s.count = float(q) * 0.25f;
-        if (pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(s)).count != s.count) FAIL("count " << s.count);
+        if (pdfsim_lobe_state_unpack8(pdfsim_lobe_state_pack8(s)).count != s.count) FAIL("count " << s.count);
     }
     for (int e = -31; e <= 31; ++e)
         for (int m = 8; m < 16; ++m)
@@ -423,9 +404,9 @@ TEST_CASE("core.estimator: count and weight sum packing round trip", "[core][est
     int invalid = 0;
     for (int i = 0; i < 200000; ++i)
     {
-        PdfsimPackedLobeState p;
+        PdfsimPackedLobeState8 p;
         p.data = pdfsim_uint2(rng.next_u32(), rng.next_u32());
-        PdfsimLobeState o = pdfsim_lobe_state_unpack(p);
+        PdfsimLobeState o = pdfsim_lobe_state_unpack8(p);
         double len = coretest::norm(coretest::to_d3(o.mean));
         invalid += !(std::isfinite(len) && len <= 1.0 + 1e-6 && o.count >= 0.0f && o.count <= PDFSIM_LOBE_MAX_COUNT &&
                      o.weight >= 0.0f && o.weight <= PDFSIM_LOBE_MAX_WEIGHT * 1.0625f);
@@ -474,8 +455,8 @@ TEST_CASE("core.estimator: similarity error of the 8-byte lobe packing (10^6 ran
             theta = coretest::angle_between(a1, a2);
         }
         PdfsimLobeState s1 = make_state(a1, k1), s2 = make_state(a2, k2);
-        PdfsimLobeState p1 = pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(s1));
-        PdfsimLobeState p2 = pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(s2));
+        PdfsimLobeState p1 = pdfsim_lobe_state_unpack8(pdfsim_lobe_state_pack8(s1));
+        PdfsimLobeState p2 = pdfsim_lobe_state_unpack8(pdfsim_lobe_state_pack8(s2));
         PdfsimVmf v1 = pdfsim_lobe_state_to_vmf(s1), v2 = pdfsim_lobe_state_to_vmf(s2);
         PdfsimVmf q1 = pdfsim_lobe_state_to_vmf(p1), q2 = pdfsim_lobe_state_to_vmf(p2);
         double di = std::fabs(double(pdfsim_lobe_similarity(q1, q2, params)) - pdfsim_lobe_similarity(v1, v2, params));
@@ -502,8 +483,265 @@ TEST_CASE("core.estimator: similarity error of the 8-byte lobe packing (10^6 ran
                 max_acc, max_krel, max_axis);
     CHECK(max_i <= 1e-3);
     CHECK(max_ii <= 1e-3);
+    CHECK(max_acc <= 0.02);  // the acceptance criterion of issue 5: the 8-byte layout meets it (measured 2.6e-3)
     // (iii) is not held to 1e-3: with two axes each off by up to 4.3e-5 rad the worst case is
     // about sqrt(k / 2) e^(-1/2) (2 x 4.3e-5) = 3.7e-3 at k = 1e4 (derivative of S at its steepest
     // angle). Measured 2.9e-3 with this seed; the bound catches a regression of the axis packing.
     CHECK(max_iii <= 3.7e-3);
+}
+
+namespace {
+
+// The 4-byte layout's documented quantization (direction_estimator.h), restated in double:
+// smoothed sharpness k' = alpha k / (alpha + k) with k the Banerjee fit of |mean|; the code step
+// h = log1p(k'_max / K0) / 126, k'_max = alpha 1e6 / (alpha + 1e6), K0 = 0.5.
+double smoothed_k(double r, double alpha) { double k = r >= 1.0 ? 1e6 : std::min(1e6, coretest::banerjee_k(r)); return alpha * k / (alpha + k); }
+double code_step(double alpha) { return std::log1p((alpha * 1e6 / (alpha + 1e6)) / 0.5) / 126.0; }
+double code_coord(double kp) { return std::log1p(kp / 0.5); }
+
+PdfsimLobeState state_with(D3 axis, double k, float count)
+{
+    PdfsimLobeState s;
+    s.mean = coretest::to_f3(axis * coretest::banerjee_r(k));
+    s.weight = std::max(count, 1.0f);
+    s.count = count;
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("core.estimator: 4-byte layout: round trip error bounds", "[core][estimator][packing]")
+{
+    // Independent values: axes uniform on the sphere, sharpness log-uniform in [1e-3, 1e5], the
+    // mean length from Banerjee's fit inverted by bisection in double, the smoothed sharpness and
+    // the code grid in double (above). Bounds: the axis within 2.9e-3 rad (2 x 10-bit precise
+    // octahedral cells; 2^6 times the 16-bit figure of core_packing); the smoothed sharpness
+    // within half a code step in log1p(k' / K0) (+ 1e-4 for float rounding); counts rounded to
+    // whole frames (exact for whole counts 1..31). Both ways of reading the comparison lobe give
+    // it: through the unpacked state (pdfsim_comparison_lobe) and from the bits
+    // (pdfsim_comparison_lobe_unpack).
+    coretest::Rng rng(0x4b17e5u);
+    const PdfsimParams p = pdfsim_params_default();
+    const double alpha = p.vmf_alpha, h = code_step(alpha);
+    double worst_axis = 0, worst_code = 0, worst_code_bits = 0, worst_count = 0, worst_r = 0;
+    for (int i = 0; i < 200000; ++i)
+    {
+        D3 axis = coretest::uniform_sphere(rng);
+        double k = rng.log_uniform(1e-3, 1e5);
+        float count = (i % 2) ? float(rng.next_u32() % 32u) : float(rng.uniform(0.0, 31.75));
+        PdfsimLobeState s = state_with(axis, k, count);
+        PdfsimPackedLobeState pk = pdfsim_lobe_state_pack(s, p.vmf_alpha);
+        PdfsimLobeState o = pdfsim_lobe_state_unpack(pk, p.vmf_alpha);
+        PdfsimVmf via_state = pdfsim_comparison_lobe(o, p);
+        PdfsimVmf via_bits = pdfsim_comparison_lobe_unpack(pk, p);
+        double kp_ref = smoothed_k(coretest::norm(coretest::to_d3(s.mean)), alpha);
+        worst_code = std::max(worst_code, std::fabs(code_coord(via_state.sharpness) - code_coord(kp_ref)));
+        worst_code_bits = std::max(worst_code_bits, std::fabs(code_coord(via_bits.sharpness) - code_coord(kp_ref)));
+        // (A sharpness code of 0 or 1 means k' = 0: the axis of a uniform lobe carries nothing.)
+        if (via_bits.sharpness > 0.0f)
+        {
+            worst_axis = std::max(worst_axis, coretest::angle_between(coretest::to_d3(via_bits.axis), axis));
+            worst_axis = std::max(worst_axis, coretest::angle_between(coretest::to_d3(via_state.axis), coretest::to_d3(via_bits.axis)));
+        }
+        double want_count = std::min(31.0, std::max(1.0, std::floor(double(count) + 0.5)));
+        worst_count = std::max(worst_count, std::fabs(double(o.count) - want_count));
+        // The unpacked mean length is Banerjee's r of the decoded sharpness (bisection in double).
+        double kp = via_bits.sharpness, kk = alpha * kp / (alpha - kp);
+        worst_r = std::max(worst_r, std::fabs(coretest::norm(coretest::to_d3(o.mean)) - coretest::banerjee_r(kk)));
+        if (!(o.weight > 0.0f)) FAIL("a visible history lost its weight: count " << count);
+    }
+    std::printf("[core.estimator] 4-byte round trip: axis %.3g rad, log1p(k'/K0) %.4g (bits) %.4g (state), half step %.4g, "
+                "count %.3g, |mean| vs Banerjee %.3g\n",
+                worst_axis, worst_code_bits, worst_code, 0.5 * h, worst_count, worst_r);
+    CHECK(worst_axis <= 2.9e-3);
+    CHECK(worst_code_bits <= 0.5 * h + 1e-4);
+    CHECK(worst_code <= 0.5 * h + 1e-4);
+    CHECK(worst_count == 0.0);
+    CHECK(worst_r <= 2e-6);
+    // No visible sample yet: code 0, unpacks to the reset mean with its count.
+    PdfsimLobeState z = pdfsim_lobe_state_reset();
+    z.count = 7.0f;
+    PdfsimLobeState zo = pdfsim_lobe_state_unpack(pdfsim_lobe_state_pack(z, p.vmf_alpha), p.vmf_alpha);
+    CHECK(zo.mean == glm::vec3(0.0f));
+    CHECK(zo.weight == 0.0f);
+    CHECK(zo.count == 7.0f);
+    // Smoothing off (alpha 0): the code spans the raw sharpness up to PDFSIM_VMF_MAX_SHARPNESS.
+    const double h0 = std::log1p(1e6 / 0.5) / 126.0;
+    double worst0 = 0;
+    PdfsimParams p0 = p;
+    p0.vmf_alpha = 0.0f;
+    for (int i = 0; i < 20000; ++i)
+    {
+        double k = rng.log_uniform(1e-2, 1e4);
+        PdfsimLobeState s = state_with(coretest::uniform_sphere(rng), k, 5.0f);
+        double kref = coretest::banerjee_k(coretest::norm(coretest::to_d3(s.mean)));
+        PdfsimVmf l = pdfsim_comparison_lobe_unpack(pdfsim_lobe_state_pack(s, 0.0f), p0);
+        worst0 = std::max(worst0, std::fabs(code_coord(l.sharpness) - code_coord(kref)));
+    }
+    CHECK(worst0 <= 0.5 * h0 + 2e-3);  // + the float rounding of |mean| near 1 (up to 6e-4 relative in k at 1e4)
+}
+
+TEST_CASE("core.estimator: 4-byte layout: every bit pattern unpacks to a valid state", "[core][estimator][packing]")
+{
+    // The three fields decode independently (axis bits 0..19, sharpness code 20..26, count
+    // 27..31), so every pattern is covered by: all 2^20 axis patterns (each with a random code and
+    // count) and all 128 x 32 code/count pairs (each with 64 random axes). Valid: finite,
+    // |mean| <= 1, count in [0, 31], weight in [0, 31] and 0 exactly for code 0; the comparison lobe
+    // from the bits has a unit axis and a sharpness in [0, alpha).
+    coretest::Rng rng(0xb175u);
+    const PdfsimParams p = pdfsim_params_default();
+    int invalid = 0;
+    auto check = [&](std::uint32_t bits) {
+        PdfsimPackedLobeState pk;
+        pk.data = bits;
+        PdfsimLobeState o = pdfsim_lobe_state_unpack(pk, p.vmf_alpha);
+        PdfsimVmf l = pdfsim_comparison_lobe_unpack(pk, p);
+        double len = coretest::norm(coretest::to_d3(o.mean));
+        std::uint32_t code = (bits >> 20) & 127u;
+        bool ok = std::isfinite(len) && len <= 1.0 + 1e-6 && o.count >= 0.0f && o.count <= 31.0f && o.weight >= 0.0f &&
+                  o.weight <= 31.0f && ((code == 0u) == (o.weight == 0.0f)) && std::isfinite(l.sharpness) &&
+                  l.sharpness >= 0.0f && l.sharpness < p.vmf_alpha &&
+                  std::fabs(coretest::norm(coretest::to_d3(l.axis)) - 1.0) < 1e-6;
+        invalid += ok ? 0 : 1;
+    };
+    for (std::uint32_t a = 0; a < (1u << 20); ++a) check(a | (rng.next_u32() & 0xfff00000u));
+    for (std::uint32_t c = 0; c < 128u * 32u; ++c)
+        for (int j = 0; j < 64; ++j) check((rng.next_u32() & 0xfffffu) | (c << 20));
+    CHECK(invalid == 0);
+}
+
+TEST_CASE("core.estimator: 4-byte layout: S^beta change over 10^6 random pairs", "[core][estimator][packing]")
+{
+    // The pairs of the 8-byte test above (half nearly identical lobes, where S^beta is steepest);
+    // reference: pdfsim_accept_similarity of the float states before packing (default params:
+    // alpha 100, beta 30). Issue 5 asked for at most 0.02; 32 bits cannot give that in the worst
+    // case (docs/math.md, "Lobe state packing": near k' = alpha, S^beta moves by up to 23.5 per
+    // radian of axis error and by up to 1.7 per unit of log-sharpness error, so 0.02 needs
+    // about 2 x 13 bits of axis and 9 of sharpness). What it does give, measured with this seed:
+    // max 0.100, 99.9 % quantile 0.069, mean 0.0058; the bounds below hold those with a little
+    // room, so a coarser layout or a broken code fails. The CPU scene's errors, whole image and
+    // contact shadows, stay within their seed-to-seed spread (docs/math.md).
+    coretest::Rng rng(0x9acced5u);
+    const PdfsimParams params = pdfsim_params_default();
+    const int n = 1000000;
+    std::vector<float> err;
+    err.reserve(n);
+    double sum = 0;
+    for (int i = 0; i < n; ++i)
+    {
+        D3 a1 = coretest::uniform_sphere(rng), a2;
+        double k1 = rng.log_uniform(1e-2, 1e4), k2;
+        if (i % 2 == 0)
+        {
+            a2 = coretest::perturb(a1, rng.log_uniform(1e-6, 0.3), rng);
+            k2 = std::min(1e4, std::max(1e-2, k1 * rng.log_uniform(0.5, 2.0)));
+        }
+        else
+        {
+            a2 = coretest::uniform_sphere(rng);
+            k2 = rng.log_uniform(1e-2, 1e4);
+        }
+        PdfsimLobeState s1 = state_with(a1, k1, 21.0f), s2 = state_with(a2, k2, 21.0f);
+        double ref = pdfsim_accept_similarity(pdfsim_lobe_state_to_vmf(s1), pdfsim_lobe_state_to_vmf(s2), params);
+        PdfsimVmf q1 = pdfsim_comparison_lobe_unpack(pdfsim_lobe_state_pack(s1, params.vmf_alpha), params);
+        PdfsimVmf q2 = pdfsim_comparison_lobe_unpack(pdfsim_lobe_state_pack(s2, params.vmf_alpha), params);
+        float e = float(std::fabs(double(pdfsim_comparison_acceptance(q1, q2, params)) - ref));
+        err.push_back(e);
+        sum += e;
+    }
+    std::sort(err.begin(), err.end());
+    const double mx = err.back(), q999 = err[std::size_t(0.999 * (n - 1))], mean = sum / n;
+    std::printf("[core.estimator] 4-byte layout, %d pairs: |d S^beta| max %.4f, 99.9 %% %.4f, mean %.5f\n", n, mx, q999, mean);
+    CHECK(mx <= 0.11);
+    CHECK(q999 <= 0.075);
+    CHECK(mean <= 0.0065);
+}
+
+TEST_CASE("core.estimator: Banerjee inverse", "[core][estimator]")
+{
+    // pdfsim_lobe_mean_length_from_sharpness against bisection of Banerjee's k(r) in double, on
+    // 0 and k log-uniform over 1e-6..1e6: r within 2e-7 (about 2 float ulps at 1), 1 - r within
+    // 1e-4 relative up to k = 1e3 (beyond, float's spacing near 1 is the limit), clamped inputs.
+    coretest::Rng rng(0xbae4u);
+    double worst = 0, worst_s = 0;
+    for (int i = 0; i < 100000; ++i)
+    {
+        double k = rng.log_uniform(1e-6, 1e6);
+        double r = coretest::banerjee_r(k);
+        double got = pdfsim_lobe_mean_length_from_sharpness(float(k));
+        double rf = coretest::banerjee_r(double(float(k)));
+        worst = std::max(worst, std::fabs(got - r));
+        if (k > 10.0 && k < 1e3) worst_s = std::max(worst_s, std::fabs((1.0 - got) / (1.0 - rf) - 1.0));
+    }
+    std::printf("[core.estimator] Banerjee inverse: |r| %.3g, 1 - r relative %.3g\n", worst, worst_s);
+    CHECK(worst <= 2e-7);
+    CHECK(worst_s <= 1e-4);
+    CHECK(pdfsim_lobe_mean_length_from_sharpness(0.0f) == 0.0f);
+    CHECK(pdfsim_lobe_mean_length_from_sharpness(kNaN) == 0.0f);
+    CHECK(pdfsim_lobe_mean_length_from_sharpness(-5.0f) == 0.0f);
+    CHECK(pdfsim_lobe_mean_length_from_sharpness(kInf) > 0.999998f);
+}
+
+TEST_CASE("core.estimator: fused comparison acceptance equals the two-step form", "[core][heuristics]")
+{
+    // pdfsim_comparison_acceptance against pdfsim_vmf_acceptance(pdfsim_comparison_similarity)
+    // and against S^beta computed in long double from the closed form
+    // S = sqrt(A(2ka) A(2kb)) / A(kd) exp(kd - ka - kb) (A(k) = k / (1 - e^-2k)), for smoothed
+    // lobes k in [0, 100), axes within 0.3 rad or random; soft and hard modes.
+    coretest::Rng rng(0xf05edu);
+    PdfsimParams p = pdfsim_params_default();
+    auto A = [](long double k) { return k < 1e-12L ? 0.5L : k / -std::expm1(-2.0L * k); };
+    double worst = 0, worst_ref = 0;
+    int hard_bad = 0;
+    for (int i = 0; i < 200000; ++i)
+    {
+        D3 a1 = coretest::uniform_sphere(rng);
+        D3 a2 = (i % 2) ? coretest::perturb(a1, rng.log_uniform(1e-5, 0.3), rng) : coretest::uniform_sphere(rng);
+        PdfsimVmf la = pdfsim_vmf_make(coretest::to_f3(a1), float(rng.uniform() < 0.05 ? 0.0 : rng.log_uniform(1e-3, 99.9)));
+        PdfsimVmf lb = pdfsim_vmf_make(coretest::to_f3(a2), float(rng.log_uniform(1e-3, 99.9)));
+        p.acceptance = PDFSIM_ACCEPTANCE_SOFT;
+        double fused = pdfsim_comparison_acceptance(la, lb, p);
+        double two = pdfsim_vmf_acceptance(pdfsim_comparison_similarity(la, lb, p), p.vmf_beta, false, p.hard_threshold);
+        D3 ma = coretest::to_d3(la.axis), mb = coretest::to_d3(lb.axis);
+        long double ka = la.sharpness, kb = lb.sharpness;
+        D3 sumv = ma * double(ka) + mb * double(kb);
+        long double kd = std::sqrt((long double)coretest::dot(sumv, sumv));
+        long double logs = 0.5L * std::log(A(2 * ka) * A(2 * kb)) - std::log(A(kd)) + (kd - ka - kb);
+        double ref = double(std::exp((long double)p.vmf_beta * std::min(logs, 0.0L)));
+        worst = std::max(worst, std::fabs(fused - two));
+        worst_ref = std::max(worst_ref, std::fabs(fused - ref));
+        p.acceptance = PDFSIM_ACCEPTANCE_HARD;
+        double hf = pdfsim_comparison_acceptance(la, lb, p);
+        if (hf != ((fused > p.hard_threshold) ? 1.0 : 0.0)) ++hard_bad;
+    }
+    std::printf("[core.heuristics] fused S^beta: vs two-step %.3g, vs long double %.3g\n", worst, worst_ref);
+    CHECK(worst <= 2e-4);
+    CHECK(worst_ref <= 5e-4);  // float rounding of kd and the logs, times beta = 30
+    CHECK(hard_bad == 0);
+    PdfsimVmf same = pdfsim_vmf_make(glm::vec3(0, 0, 1), 50.0f);
+    p.acceptance = PDFSIM_ACCEPTANCE_SOFT;
+    CHECK(pdfsim_comparison_acceptance(same, same, p) == 1.0f);
+    CHECK(pdfsim_comparison_acceptance(pdfsim_vmf_uniform(), pdfsim_vmf_uniform(), p) == 1.0f);
+    PdfsimVmf bad;
+    bad.axis = glm::vec3(kNaN, 0, 0);
+    bad.sharpness = kInf;
+    float g = pdfsim_comparison_acceptance(bad, same, p);
+    CHECK((g >= 0.0f && g <= 1.0f));
+}
+
+TEST_CASE("core.vmf: pdfsim_vmf_a_trusted against long double", "[core][vmf]")
+{
+    // A(k) = k / (1 - e^-2k) in long double (expm1), k = 0 and log-uniform over 1e-8..4e6, and
+    // both sides of the switch at k = 1/4: relative error within 3e-7.
+    coretest::Rng rng(0xa7u);
+    double worst = 0;
+    auto ref = [](long double k) { return k == 0.0L ? 0.5L : k / -std::expm1(-2.0L * k); };
+    for (int i = 0; i < 200000; ++i)
+    {
+        float k = (i % 3 == 0) ? float(rng.uniform(0.2, 0.3)) : float(rng.log_uniform(1e-8, 4e6));
+        worst = std::max(worst, double(std::fabs(pdfsim_vmf_a_trusted(k) / ref(k) - 1.0L)));
+    }
+    std::printf("[core.vmf] pdfsim_vmf_a_trusted: worst relative error %.3g\n", worst);
+    CHECK(worst <= 3e-7);
+    CHECK(pdfsim_vmf_a_trusted(0.0f) == 0.5f);
 }

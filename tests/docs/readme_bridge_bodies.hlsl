@@ -42,7 +42,7 @@ bool pdfsim_bridge_load_reservoir(int2 pixel, out PdfsimReservoir r)
 }
 bool pdfsim_bridge_load_lobe_state(int2 pixel, out PdfsimLobeState l)
 {
-    l = pdfsim_lobe_state_unpack(g_lobes[pixel.y * g.params.viewport_width + pixel.x]);
+    l = pdfsim_lobe_state_unpack(g_lobes[pixel.y * g.params.viewport_width + pixel.x], g.params.vmf_alpha);
     return true;
 }
 // The temporal pass's inputs (unused by the README's spatial pass): a static camera, no history.

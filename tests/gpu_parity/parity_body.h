@@ -473,16 +473,29 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
     case 68u: PARITY_STORE_X(o, pdfsim_lobe_unpack_weight(parity_u(row, 0u))); break;
     case 69u:
     {
-        PdfsimPackedLobeState p = pdfsim_lobe_state_pack(parity_lobe(row, 16u));
+        // 8-byte layout in o, o + 1; 4-byte layout (alpha from u0) in o + 2, its count in o + 3.
+        PdfsimPackedLobeState8 p = pdfsim_lobe_state_pack8(parity_lobe(row, 16u));
         PARITY_STORE_U(o, p.data.x);
         PARITY_STORE_U(o + 1u, p.data.y);
+        PdfsimPackedLobeState p4 = pdfsim_lobe_state_pack(parity_lobe(row, 16u), parity_pick_alpha(parity_u(row, 0u) & 7u));
+        PARITY_STORE_U(o + 2u, p4.data);
+        PARITY_STORE_F(o + 3u, pdfsim_lobe_state_packed_count(p4));
         break;
     }
     case 70u:
     {
-        PdfsimPackedLobeState p;
+        // 8-byte layout from (u0, u1) in o..o+4; 4-byte layout from u0 (alpha from u1) in o+5..o+9;
+        // the 4-byte helpers in o+10..o+12.
+        PdfsimPackedLobeState8 p;
         p.data = pdfsim_uint2(parity_u(row, 0u), parity_u(row, 1u));
-        parity_out_lobe(o, pdfsim_lobe_state_unpack(p));
+        parity_out_lobe(o, pdfsim_lobe_state_unpack8(p));
+        PdfsimPackedLobeState p4;
+        p4.data = parity_u(row, 0u);
+        pdfsim_float alpha = parity_pick_alpha(parity_u(row, 1u) & 7u);
+        parity_out_lobe(o + 5u, pdfsim_lobe_state_unpack(p4, alpha));
+        PARITY_STORE_F(o + 10u, pdfsim_lobe_mean_length_from_sharpness(parity_f(row, 3u)));
+        PARITY_STORE_F(o + 11u, pdfsim_lobe_code_step(alpha));
+        PARITY_STORE_F(o + 12u, pdfsim_lobe_packed_sharpness((p4.data >> 20u) & 127u, pdfsim_lobe_code_step(alpha)));
         break;
     }
     case 71u:
@@ -555,11 +568,21 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         nb.reservoir_m = parity_f(row, 23u);
         nb.connection_length = parity_f(row, 2u);
         if (fn == 79u) PARITY_STORE_F(o, pdfsim_acceptance(na, nb, p));
-        else if (fn == 93u) parity_out_vmf(o, pdfsim_comparison_lobe(nb.lobe, p));
+        else if (fn == 93u)
+        {
+            parity_out_vmf(o, pdfsim_comparison_lobe(nb.lobe, p));
+            PdfsimPackedLobeState pk;
+            pk.data = parity_u(row, 2u);
+            parity_out_vmf(o + 4u, pdfsim_comparison_lobe_unpack(pk, p));
+        }
         else if (fn == 96u) PARITY_STORE_F(o, pdfsim_heuristic_uses_lobes(p) ? 1.0f : 0.0f);
         else
-            PARITY_STORE_F(o, pdfsim_acceptance_with_lobes(na, nb, pdfsim_comparison_lobe(na.lobe, p),
-                                                           pdfsim_comparison_lobe(nb.lobe, p), p));
+        {
+            PdfsimVmf ca = pdfsim_comparison_lobe(na.lobe, p);
+            PdfsimVmf cb = pdfsim_comparison_lobe(nb.lobe, p);
+            PARITY_STORE_F(o, pdfsim_acceptance_with_lobes(na, nb, ca, cb, p));
+            PARITY_STORE_F(o + 1u, pdfsim_comparison_acceptance(ca, cb, p));
+        }
         break;
     }
     // ---- spatial_resampling.h helpers ----
@@ -743,7 +766,10 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
 #endif
 #if defined(PARITY_PART_ALL) || PARITY_PART == 1
     // ---- the remaining math.h / vmf.h entry points with a second input pattern ----
-    case 87u: PARITY_STORE_F(o, pdfsim_vmf_a(parity_f(row, 3u) * 4.0f)); break;
+    case 87u:
+        PARITY_STORE_F(o, pdfsim_vmf_a(parity_f(row, 3u) * 4.0f));
+        PARITY_STORE_F(o + 1u, pdfsim_vmf_a_trusted(pdfsim_vmf_clamp_sharpness(parity_f(row, 3u)) * 4.0f));
+        break;
     case 88u: PARITY_STORE_F(o, pdfsim_vmf_similarity(parity_vmf(row, 0u), parity_vmf(row, 0u))); break;
     case 89u: PARITY_STORE_F(o, pdfsim_clamp_finite(parity_f(row, 0u), parity_f(row, 1u), parity_f(row, 1u) + 1.0f)); break;
     case 90u:

@@ -174,8 +174,8 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLo
     pdfsim_int b = parity_scene_base(pixel);
     if ((PARITY_SCENE(b + 6) & 2u) == 0u) return false;
     PdfsimPackedLobeState p;
-    p.data = pdfsim_uint2(PARITY_SCENE(b + 4), PARITY_SCENE(b + 5));
-    lobe = pdfsim_lobe_state_unpack(p);
+    p.data = PARITY_SCENE(b + 4);  // (b + 5 is unused: the lobe state is 4 bytes)
+    lobe = pdfsim_lobe_state_unpack(p, pdfsim_params_default().vmf_alpha);
     return true;
 }
 

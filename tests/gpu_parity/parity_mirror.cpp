@@ -405,9 +405,9 @@ std::vector<uint32_t> make_scene()
         lobe.mean = r.unit_vector() * (r.below(6) == 0 ? 0.0f : 0.999f * r.uniform());
         lobe.weight = r.log_uniform(1e-4f, 1e3f);
         lobe.count = static_cast<float>(r.below(32));
-        PdfsimPackedLobeState pl = pdfsim_lobe_state_pack(lobe);
+        PdfsimPackedLobeState pl = pdfsim_lobe_state_pack(lobe, pdfsim_params_default().vmf_alpha);
         uint32_t flags = (r.below(10) != 0 ? 1u : 0u) | (r.below(7) != 0 ? 2u : 0u);
-        for (uint32_t w : {pr.data.x, pr.data.y, pr.data.z, pr.data.w, pl.data.x, pl.data.y, flags, 0u}) s.push_back(w);
+        for (uint32_t w : {pr.data.x, pr.data.y, pr.data.z, pr.data.w, pl.data, 0u, flags, 0u}) s.push_back(w);
     }
     return s;
 }

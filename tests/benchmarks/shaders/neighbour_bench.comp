@@ -11,14 +11,14 @@
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer GBuffer { uvec4 gbuffer[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Lobes { uvec2 lobes[]; };
+layout(std430, set = 0, binding = 1) readonly buffer Lobes { uint lobes[]; };
 layout(std430, set = 0, binding = 2) writeonly buffer AcceptanceSum { float acceptance_sum[]; };
 
-// 112 bytes; viewport_width/height give the image size.
+// One PdfsimParams (at most 128 bytes); viewport_width/height give the image size.
 layout(push_constant) uniform Push { PdfsimParams params; } pc;
 
 uvec4 bench_load_gbuffer(uint i) { return gbuffer[i]; }
-uvec2 bench_load_lobe(uint i) { return lobes[i]; }
+uint bench_load_lobe(uint i) { return lobes[i]; }
 
 #include "neighbour_bench.h"
 

@@ -6,16 +6,19 @@
 // stream, neighbours outside the viewport skipped, as pdfsim_spatial_resampling does) and sums
 // their acceptance weights under one of three variants:
 //   BENCH_VARIANT_GEOMETRIC   pdfsim_accept_geometric on decoded G-buffer texels (16 B each)
-//   BENCH_VARIANT_SIMILARITY  pdfsim_lobe_state_unpack of packed lobe states (8 B each), their
-//                             comparison lobes (the pixel's own fitted once) and S^beta
-//   BENCH_VARIANT_HYBRID      pdfsim_acceptance_with_lobes (p.heuristic, normally HYBRID) on both,
-//                             the pixel's own comparison lobe fitted once (as the spatial pass does)
+//   BENCH_VARIANT_SIMILARITY  pdfsim_comparison_lobe_unpack of the 4-byte lobe states (the lobe
+//                             the comparison needs, stored as such) and
+//                             pdfsim_comparison_acceptance (S^beta); the pixel's own lobe once
+//   BENCH_VARIANT_HYBRID      pdfsim_acceptance_with_lobes (p.heuristic, normally HYBRID) on both;
+//                             the neighbour's G-buffer texel is loaded only where the blend factor
+//                             (from the packed counts) is below 1, since only then is the
+//                             geometric test run
 // Only the data a variant needs is loaded; the shaders pass the variant as a compile-time
 // constant, so the other branches are dead code for the driver's compiler.
 //
 // The including file defines, before including this one:
 //   pdfsim_uint4 bench_load_gbuffer(pdfsim_uint index)  G-buffer texel (layout below)
-//   pdfsim_uint2 bench_load_lobe(pdfsim_uint index)     PdfsimPackedLobeState.data
+//   pdfsim_uint bench_load_lobe(pdfsim_uint index)      PdfsimPackedLobeState.data
 #ifndef PDFSIM_BENCH_NEIGHBOUR_H
 #define PDFSIM_BENCH_NEIGHBOUR_H
 
@@ -52,11 +55,11 @@ PDFSIM_FUNC PdfsimSurfaceInfo bench_load_surface(pdfsim_uint index)
     return bench_decode_surface(bench_load_gbuffer(index));
 }
 
-PDFSIM_FUNC PdfsimLobeState bench_load_lobe_state(pdfsim_uint index)
+PDFSIM_FUNC PdfsimPackedLobeState bench_load_packed_lobe(pdfsim_uint index)
 {
     PdfsimPackedLobeState packed;
     packed.data = bench_load_lobe(index);
-    return pdfsim_lobe_state_unpack(packed);
+    return packed;
 }
 
 // Sum of the acceptance weights of the pixel's neighbours, in [0, BENCH_NEIGHBOURS].
@@ -74,10 +77,15 @@ PDFSIM_FUNC pdfsim_float bench_pixel(pdfsim_uint2 pixel, PdfsimParams p, pdfsim_
     self_info.lobe = pdfsim_lobe_state_reset();
     self_info.reservoir_m = 1.0f;
     self_info.connection_length = 0.0f;
+    PdfsimVmf self_lobe = pdfsim_vmf_uniform();
     if (variant != BENCH_VARIANT_SIMILARITY) self_info.surface = bench_load_surface(index);
-    if (variant != BENCH_VARIANT_GEOMETRIC) self_info.lobe = bench_load_lobe_state(index);
-    // The pixel's own comparison lobe is fitted once, as pdfsim_spatial_resampling does.
-    PdfsimVmf self_lobe = pdfsim_comparison_lobe(self_info.lobe, p);
+    if (variant != BENCH_VARIANT_GEOMETRIC)
+    {
+        // The pixel's own comparison lobe (and count), once per pixel.
+        PdfsimPackedLobeState own = bench_load_packed_lobe(index);
+        self_lobe = pdfsim_comparison_lobe_unpack(own, p);
+        self_info.lobe.count = pdfsim_lobe_state_packed_count(own);
+    }
 
     pdfsim_float sum = 0.0f;
     for (pdfsim_uint j = 0u; j < BENCH_NEIGHBOURS; ++j)
@@ -94,18 +102,21 @@ PDFSIM_FUNC pdfsim_float bench_pixel(pdfsim_uint2 pixel, PdfsimParams p, pdfsim_
         }
         else if (variant == BENCH_VARIANT_SIMILARITY)
         {
-            PdfsimVmf other_lobe = pdfsim_comparison_lobe(bench_load_lobe_state(q), p);
-            sum += pdfsim_vmf_acceptance(pdfsim_comparison_similarity(self_lobe, other_lobe, p), p.vmf_beta,
-                                         p.acceptance == PDFSIM_ACCEPTANCE_HARD, p.hard_threshold);
+            sum += pdfsim_comparison_acceptance(self_lobe, pdfsim_comparison_lobe_unpack(bench_load_packed_lobe(q), p), p);
         }
         else
         {
+            PdfsimPackedLobeState packed = bench_load_packed_lobe(q);
             PdfsimNeighborInfo other;
-            other.surface = bench_load_surface(q);
-            other.lobe = bench_load_lobe_state(q);
+            other.lobe = pdfsim_lobe_state_reset();
+            other.lobe.count = pdfsim_lobe_state_packed_count(packed);
             other.reservoir_m = 1.0f;
             other.connection_length = 0.0f;
-            sum += pdfsim_acceptance_with_lobes(self_info, other, self_lobe, pdfsim_comparison_lobe(other.lobe, p), p);
+            other.surface = self_info.surface;
+            // The G-buffer texel only where the geometric test runs (blend factor below 1).
+            if (pdfsim_hybrid_factor(self_info.lobe.count, other.lobe.count, p.hybrid_count_scale) < 1.0f)
+                other.surface = bench_load_surface(q);
+            sum += pdfsim_acceptance_with_lobes(self_info, other, self_lobe, pdfsim_comparison_lobe_unpack(packed, p), p);
         }
     }
     return sum;

@@ -7,10 +7,10 @@
 #endif
 
 [[vk::binding(0, 0)]] StructuredBuffer<uint4> gbuffer : register(t0, space0);  // Vulkan; D3D12
-[[vk::binding(1, 0)]] StructuredBuffer<uint2> lobes : register(t1, space0);
+[[vk::binding(1, 0)]] StructuredBuffer<uint> lobes : register(t1, space0);
 [[vk::binding(2, 0)]] RWStructuredBuffer<float> acceptance_sum : register(u0, space0);
 
-// 112 bytes; viewport_width/height give the image size. (ConstantBuffer<T>: a plain
+// One PdfsimParams (at most 128 bytes); viewport_width/height give the image size. (ConstantBuffer<T>: a plain
 // `[[vk::push_constant]] Push pc;` would land in the $Global uniform buffer. The wrapper struct
 // lets the whole PdfsimParams be copied out in one assignment.)
 struct Push
@@ -20,7 +20,7 @@ struct Push
 [[vk::push_constant]] ConstantBuffer<Push> pc;
 
 uint4 bench_load_gbuffer(uint i) { return gbuffer[i]; }
-uint2 bench_load_lobe(uint i) { return lobes[i]; }
+uint bench_load_lobe(uint i) { return lobes[i]; }
 
 #include "neighbour_bench.h"
 

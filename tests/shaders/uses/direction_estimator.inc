@@ -8,9 +8,13 @@
     pdfsim_lobe_state_reduce(s, f);
     PdfsimVmf l = pdfsim_lobe_state_to_vmf(s);
     pdfsim_uint w = pdfsim_lobe_pack_weight(s.weight);
-    PdfsimPackedLobeState p = pdfsim_lobe_state_pack(s);
-    PdfsimLobeState q = pdfsim_lobe_state_unpack(p);
-    acc_u += w + p.data.x + p.data.y;
-    acc_f += pdfsim_lobe_unpack_weight(w) + l.sharpness + q.mean.x + q.weight + q.count;
+    PdfsimPackedLobeState8 p8 = pdfsim_lobe_state_pack8(s);
+    PdfsimLobeState q8 = pdfsim_lobe_state_unpack8(p8);
+    PdfsimPackedLobeState p = pdfsim_lobe_state_pack(s, T_F(41));
+    PdfsimLobeState q = pdfsim_lobe_state_unpack(p, T_F(42));
+    acc_u += w + p.data + p8.data.x + p8.data.y + PDFSIM_LOBE_AXIS_BITS;
+    acc_f += pdfsim_lobe_unpack_weight(w) + l.sharpness + q.mean.x + q.weight + q.count + q8.weight;
+    acc_f += pdfsim_lobe_state_packed_count(p) + pdfsim_lobe_mean_length_from_sharpness(T_F(43));
+    acc_f += pdfsim_lobe_packed_sharpness(p.data >> 20, pdfsim_lobe_code_step(T_F(44))) + PDFSIM_LOBE_SHARPNESS_KNEE;
     acc_f += PDFSIM_LOBE_MAX_COUNT + PDFSIM_LOBE_MIN_WEIGHT + PDFSIM_LOBE_MAX_WEIGHT;
 }

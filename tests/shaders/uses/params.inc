@@ -5,9 +5,11 @@
     PdfsimPackedReservoir pr;
     pr.data = pdfsim_uint4(p.heuristic, p.normalization, p.acceptance, p.hybrid_count);
     PdfsimPackedLobeState pl;
-    pl.data = pdfsim_uint2(p.frame_index, p.viewport_width);
-    acc_u += pr.data.x + pr.data.w + pl.data.x + p.initial_candidates + p.spatial_samples + p.visibility_reuse;
-    acc_u += p.estimator_sample + p.viewport_height + p.reserved0 + p.temporal_search_radius + p.reserved2 + p.reserved3 + p.large_sharpness_approx;
+    pl.data = p.frame_index;
+    PdfsimPackedLobeState8 pl8;
+    pl8.data = pdfsim_uint2(p.frame_index, p.viewport_width);
+    acc_u += pr.data.x + pr.data.w + pl.data + pl8.data.y + p.initial_candidates + p.spatial_samples + p.visibility_reuse;
+    acc_u += p.estimator_sample + p.viewport_height + p.bias_correction + p.temporal_search_radius + p.reserved2 + p.reserved3 + p.large_sharpness_approx;
     acc_u += PDFSIM_HEURISTIC_NONE + PDFSIM_HEURISTIC_GEOMETRIC + PDFSIM_HEURISTIC_MATERIAL + PDFSIM_HEURISTIC_LIN;
     acc_u += PDFSIM_HEURISTIC_SIMILARITY + PDFSIM_HEURISTIC_HYBRID + PDFSIM_NORMALIZATION_INV_M;
     acc_u += PDFSIM_NORMALIZATION_PAIRWISE + PDFSIM_NORMALIZATION_PAIRWISE_SOFT + PDFSIM_ACCEPTANCE_SOFT;
