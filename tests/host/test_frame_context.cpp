@@ -10,7 +10,9 @@
 #include <pdfsim/frame_context.hpp>
 
 #include <cstdint>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <random>
 #include <string>
 #include <tuple>
@@ -366,3 +368,37 @@ TEST_CASE("host.frame_context: binding_set() and the pass choices determine ever
     CHECK(mismatches == 0);
     for (bool b : sets_seen) CHECK(b);
 }
+
+#ifdef PDFSIM_INTEGRATION_DOC
+namespace {
+std::string with_commas(std::size_t v)
+{
+    std::string d = std::to_string(v), out;
+    for (std::size_t i = 0; i < d.size(); ++i)
+    {
+        if (i && (d.size() - i) % 3 == 0) out += ',';
+        out += d[i];
+    }
+    return out;
+}
+}  // namespace
+
+TEST_CASE("host.frame_context: docs/integration.md states the memory the code allocates at 1920x1080", "[host]")
+{
+    std::ifstream in(PDFSIM_INTEGRATION_DOC);
+    REQUIRE(in.good());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string doc = ss.str();
+    FrameContext ctx(1920, 1080);
+    for (bool separate : {false, true})
+    {
+        ctx.set_separate_initial_pass(separate);
+        const std::string bytes = with_commas(ctx.total_bytes()) + " bytes";
+        const std::string per_pixel = std::to_string(ctx.bytes_per_pixel()) + " bytes per pixel";
+        INFO("docs/integration.md should say \"" << per_pixel << "\" and \"" << bytes << "\"");
+        CHECK(doc.find(bytes) != std::string::npos);
+        CHECK(doc.find(per_pixel) != std::string::npos);
+    }
+}
+#endif
