@@ -43,7 +43,6 @@ inline std::string validate_params(const PdfsimParams& p)
     if (!finite(p.hybrid_count_scale) || p.hybrid_count_scale < 0.0f) return "hybrid_count_scale must be finite and >= 0 (frames)";
     if (!finite(p.moving_light_lambda) || p.moving_light_lambda < 0.0f) return "moving_light_lambda must be finite and >= 0 (0 turns it off)";
     if (p.visibility_reuse > 1u) return "visibility_reuse must be 0 or 1";
-    if (p.reserved0 != 0u) return "reserved0 must be 0";
     if (!finite(p.vmf_alpha)) return "vmf_alpha must be finite (<= 0 turns smoothing off)";
     if (!finite(p.estimator_cap) || p.estimator_cap < 1.0f || p.estimator_cap > PDFSIM_LOBE_MAX_COUNT - 1.0f)
         return "estimator_cap must be in [1, 30.75] frames (the packed lobe state holds counts up to 31.75)";
@@ -56,6 +55,7 @@ inline std::string validate_params(const PdfsimParams& p)
     if (p.viewport_width == 0u || p.viewport_height == 0u)
         return "viewport_width and viewport_height must be set (> 0 pixels) every frame; pdfsim_params_default() leaves them 0";
     if (p.estimator_sample > PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT) return "estimator_sample must be PDFSIM_ESTIMATOR_SAMPLE_SHARED or _INDEPENDENT";
+    if (p.bias_correction > PDFSIM_BIAS_CORRECTION_RAY_TRACED) return "bias_correction must be PDFSIM_BIAS_CORRECTION_OFF or _RAY_TRACED";
     if (p.temporal_search_radius > PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS) return "temporal_search_radius must be in [0, 2] pixels";
     if (!finite(p.temporal_normal_threshold) || p.temporal_normal_threshold < -1.0f || p.temporal_normal_threshold > 1.0f)
         return "temporal_normal_threshold must be a cosine in [-1, 1]";

@@ -34,6 +34,7 @@ static_assert(offsetof(PdfsimParams, hard_threshold) == 48, "PdfsimParams layout
 static_assert(offsetof(PdfsimParams, moving_light_lambda) == 64, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, spatial_radius) == 80, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, viewport_width) == 96, "PdfsimParams layout");
+static_assert(offsetof(PdfsimParams, bias_correction) == 104, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, temporal_search_radius) == 108, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, temporal_normal_threshold) == 112, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, temporal_depth_threshold) == 116, "PdfsimParams layout");

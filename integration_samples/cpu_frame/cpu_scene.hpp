@@ -562,7 +562,8 @@ struct BridgeState
     const GBuffer* gbuffer = nullptr;
     const std::vector<PdfsimPackedReservoir>* reservoirs = nullptr;  // spatial inputs (temporal outputs)
     const std::vector<PdfsimLobeState>* lobes = nullptr;  // as stored (store_lobe)
-    std::uint64_t shadow_rays = 0;  // rays traced through pdfsim_bridge_visible
+    std::uint64_t shadow_rays = 0;      // rays traced through pdfsim_bridge_visible
+    std::uint64_t correction_rays = 0;  // rays traced through pdfsim_bridge_visible_conservative (bias correction)
     // The previous frame, read by the temporal pass: its G-buffer (null: the camera did not move,
     // the previous G-buffer is `gbuffer`), its final reservoirs and its lobe states (null: none).
     const GBuffer* previous_gbuffer = nullptr;
@@ -667,6 +668,16 @@ inline bool trace_visible(const PdfsimBridgeSurface& surface, pdfsim_uint light_
 inline pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv)
 {
     ++bridge_state().shadow_rays;
+    return trace_visible(surface, light_id, light_uv);
+}
+
+// The conservative test of the bias correction: here the exact one (analytic, static geometry: the
+// previous frame's geometry is this frame's).
+inline pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                                      pdfsim_bool previous_frame)
+{
+    (void)previous_frame;
+    ++bridge_state().correction_rays;
     return trace_visible(surface, light_id, light_uv);
 }
 
@@ -831,6 +842,8 @@ struct RunResult
     std::uint64_t nonfinite = 0;        // non-finite values met in any stage output or shading (cleaned to 0)
     double stage_rays_per_pixel = 0.0;  // rays the stages traced (visibility reuse, estimator), per pixel per frame
     double final_rays_per_pixel = 0.0;  // the 2 rpp shading rays, per pixel per frame
+    double correction_rays_per_pixel = 0.0;  // bias-correction rays (pdfsim_bridge_visible_conservative), per pixel per frame
+    std::uint64_t correction_rays_reported = 0;  // the same rays as the stages count them (temporal + spatial shadow_rays)
     double neighbors_used = 0.0;        // mean spatial neighbours with nonzero confidence per pixel
     double acceptance_mean = 0.0;       // mean acceptance weight per neighbour slot (off-screen slots count 0)
     double mean_lobe_sharpness = 0.0;   // over valid pixels at the last frame (unsmoothed)
@@ -904,6 +917,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
     st.gbuffer = &static_gbuffer;
     st.previous_surface_loads = 0;
     st.shadow_rays = 0;
+    st.correction_rays = 0;
     std::uint64_t final_rays = 0, valid_pixel_frames = 0, visited = 0;
     double used_sum = 0.0, accept_sum = 0.0;
     std::uint32_t stats_frames = 0;
@@ -954,6 +968,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
                 dis_mask[i] = tr.disoccluded ? 1 : 0;
                 prev_px[i] = tr.previous_pixel;
                 if (!reservoir_finite(tr.reservoir) || !lobe_finite(tr.lobe)) ++res.nonfinite;
+                res.correction_rays_reported += tr.shadow_rays;
                 temporal_out[i] = pdfsim_reservoir_pack(tr.reservoir);
                 lobe_out[i] = store_lobe(tr.lobe, cfg);
             }
@@ -983,6 +998,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
                     r = sr.reservoir;
                     used_sum += double(sr.neighbors_used);
                     accept_sum += double(sr.acceptance_sum);
+                    res.correction_rays_reported += sr.shadow_rays;
                     visited += p.spatial_samples;
                 }
                 if (!reservoir_finite(r)) ++res.nonfinite;
@@ -1061,6 +1077,7 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
     const double pf = valid_pixel_frames ? 1.0 / double(valid_pixel_frames) : 0.0;
     res.stage_rays_per_pixel = double(st.shadow_rays) * pf;
     res.final_rays_per_pixel = double(final_rays) * pf;
+    res.correction_rays_per_pixel = double(st.correction_rays) * pf;
     res.previous_surface_loads_per_pixel = double(st.previous_surface_loads) * pf;
     res.neighbors_used = used_sum * pf;
     res.acceptance_mean = visited ? accept_sum / double(visited) : 0.0;

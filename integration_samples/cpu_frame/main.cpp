@@ -38,7 +38,11 @@ struct Options
     double beta = -1.0, alpha = -1.0, hybrid_scale = -1.0, radius = -1.0;
     int estimator = -1;        // PDFSIM_ESTIMATOR_SAMPLE_*
     int visibility_reuse = 1;  // 0: off
+    pdfsim::pdfsim_uint bias_correction = pdfsim::PDFSIM_BIAS_CORRECTION_OFF;
     bool sweep = false;
+    bool bias_table = false;
+    bool previous_lobes = false;  // RunConfig::spatial_uses_previous_lobes
+    bool heuristics_given = false;
 };
 
 void print_usage(std::FILE* f)
@@ -62,6 +66,14 @@ void print_usage(std::FILE* f)
                  "  --radius X          spatial radius in pixels (default size / 8)\n"
                  "  --estimator S       shared or independent (SDK default shared)\n"
                  "  --no-visibility-reuse  do not shadow-test the initial sample\n"
+                 "  --bias-correction C off or ray_traced (default off): ray_traced puts the conservative\n"
+                 "                      visibility into the MIS weights (unbiased pairwise MIS with visibility reuse)\n"
+                 "  --previous-lobes    the spatial pass compares last frame's lobes (with --estimator independent\n"
+                 "                      the acceptance weights then do not depend on the merged samples)\n"
+                 "  --bias-table        instead of the heuristic table: normalization x bias correction x\n"
+                 "                      visibility reuse x heuristic (default all) -> bias of the image and of the\n"
+                 "                      contact shadow at 2 and 1 rays per pixel (+- standard error over the\n"
+                 "                      seeds) and rays per pixel (the table of docs/math.md s.9)\n"
                  "  --sweep             instead of the heuristic table: contact-shadow errors of parameter\n"
                  "                      variants (beta, alpha, estimator sample, hybrid count) and the\n"
                  "                      per-frame contact-shadow brightness of geometric/similarity/hybrid\n"
@@ -124,6 +136,7 @@ Options parse(int argc, char** argv)
         {
             std::string v = value();
             o.heuristics.clear();
+            o.heuristics_given = true;
             if (v == "all")
             {
                 for (pdfsim::pdfsim_uint h = 0; h <= pdfsim::PDFSIM_HEURISTIC_HYBRID; ++h) o.heuristics.push_back(h);
@@ -161,6 +174,15 @@ Options parse(int argc, char** argv)
         }
         else if (a == "--no-visibility-reuse") o.visibility_reuse = 0;
         else if (a == "--sweep") o.sweep = true;
+        else if (a == "--bias-table") o.bias_table = true;
+        else if (a == "--previous-lobes") o.previous_lobes = true;
+        else if (a == "--bias-correction")
+        {
+            std::string v = value();
+            if (v == "off") o.bias_correction = pdfsim::PDFSIM_BIAS_CORRECTION_OFF;
+            else if (v == "ray_traced") o.bias_correction = pdfsim::PDFSIM_BIAS_CORRECTION_RAY_TRACED;
+            else bad_argument("--bias-correction expects off or ray_traced, got '" + v + "'");
+        }
         else bad_argument("unknown argument '" + a + "'");
     }
     return o;
@@ -273,6 +295,91 @@ int run_sweep(const Options& opt, const Scene& scene, const GBuffer& gbuffer, co
     return nonfinite == 0 ? 0 : 1;
 }
 
+// --bias-table: the bias of every normalization x bias correction x visibility reuse x heuristic.
+// Bias = (sum e - sum r) / sum r of the luminance, per frame, averaged over the stats frames of a
+// seed; the table shows the mean over the seeds and its standard error (spread of the per-seed
+// values / sqrt(seeds)). Without visibility reuse the correction traces nothing and changes
+// nothing (pdfsim_bias_correction_active), so that row is shown once.
+int run_bias_table(const Options& opt, const Scene& scene, const GBuffer& gbuffer, const Reference& ref,
+                   const pdfsim::PdfsimParams& base)
+{
+    std::vector<pdfsim::pdfsim_uint> heuristics = opt.heuristics;
+    if (!opt.heuristics_given)
+    {
+        heuristics.clear();
+        for (pdfsim::pdfsim_uint h = 0; h <= pdfsim::PDFSIM_HEURISTIC_HYBRID; ++h) heuristics.push_back(h);
+    }
+    std::printf("\nbias table: %u frames, metrics over frames %u..%u, %u seeds (+- = standard error over seeds)\n", opt.frames,
+                opt.frames / 2, opt.frames - 1, opt.seeds);
+    std::printf("| normalization | bias correction | visibility reuse | heuristic | image 2 rpp | contact 2 rpp | image 1 rpp | "
+                "contact 1 rpp | rays/px (stages) | of which correction |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    std::uint64_t nonfinite = 0, miscounted = 0;
+    auto mean_se = [](const std::vector<double>& x, double& m, double& se) {
+        m = 0.0;
+        se = 0.0;
+        for (double v : x) m += v;
+        m /= double(x.size());
+        if (x.size() < 2) return;
+        double ss = 0.0;
+        for (double v : x) ss += (v - m) * (v - m);
+        se = std::sqrt(ss / double(x.size() - 1) / double(x.size()));
+    };
+    for (pdfsim::pdfsim_uint norm = 0; norm <= pdfsim::PDFSIM_NORMALIZATION_PAIRWISE_SOFT; ++norm)
+        for (int vis = 1; vis >= 0; --vis)
+            for (pdfsim::pdfsim_uint corr = 0; corr <= pdfsim::PDFSIM_BIAS_CORRECTION_RAY_TRACED; ++corr)
+            {
+                if (vis == 0 && corr != 0) continue;
+                for (pdfsim::pdfsim_uint h : heuristics)
+                {
+                    RunConfig cfg;
+                    cfg.params = base;
+                    cfg.params.heuristic = h;
+                    cfg.params.normalization = norm;
+                    cfg.params.visibility_reuse = pdfsim::pdfsim_uint(vis);
+                    cfg.params.bias_correction = corr;
+                    cfg.frames = opt.frames;
+                    cfg.stats_from_frame = opt.frames / 2;
+                    cfg.spatial_uses_previous_lobes = opt.previous_lobes;
+                    std::vector<double> b[4];
+                    double rays = 0.0, corr_rays = 0.0;
+                    for (std::uint32_t s = 0; s < opt.seeds; ++s)
+                    {
+                        cfg.seed = s;
+                        RunResult r = run_frames(scene, gbuffer, &ref, cfg);
+                        b[0].push_back(r.rpp2.all.bias);
+                        b[1].push_back(r.rpp2.contact.bias);
+                        b[2].push_back(r.rpp1.all.bias);
+                        b[3].push_back(r.rpp1.contact.bias);
+                        rays += (r.stage_rays_per_pixel + r.correction_rays_per_pixel) / double(opt.seeds);
+                        corr_rays += r.correction_rays_per_pixel / double(opt.seeds);
+                        nonfinite += r.nonfinite;
+                        const double reported = double(r.correction_rays_reported);
+                        const double counted = r.correction_rays_per_pixel * double(opt.frames) * double(ref.all_count);
+                        if (std::abs(reported - counted) > 0.5) ++miscounted;
+                    }
+                    std::printf("| %s | %s | %s | %s |", normalization_name(norm),
+                                corr == pdfsim::PDFSIM_BIAS_CORRECTION_RAY_TRACED ? "ray_traced" : (vis ? "off" : "either (inactive)"),
+                                vis ? "on" : "off", heuristic_name(h));
+                    for (int k = 0; k < 4; ++k)
+                    {
+                        double m, se;
+                        mean_se(b[k], m, se);
+                        std::printf(" %+.1f %% +- %.1f |", 100.0 * m, 100.0 * se);
+                    }
+                    std::printf(" %.2f | %.2f |\n", rays, corr_rays);
+                    std::fflush(stdout);
+                }
+            }
+    std::printf("\n'rays/px (stages)' = shadow rays the stages traced per pixel and frame (visibility reuse, estimator,\n"
+                "bias correction), without the final shading ray of the 2 rpp image.\n");
+    if (miscounted > 0)
+        std::fprintf(stderr, "pdfsim_cpu_frame: %llu runs where the stages' shadow_rays differ from the bridge's count\n",
+                     (unsigned long long)miscounted);
+    if (nonfinite > 0) std::fprintf(stderr, "pdfsim_cpu_frame: %llu non-finite stage outputs\n", (unsigned long long)nonfinite);
+    return (nonfinite == 0 && miscounted == 0) ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -288,6 +395,7 @@ int main(int argc, char** argv)
     pdfsim::PdfsimParams base = scene_default_params(opt.size);
     base.normalization = opt.normalization;
     base.visibility_reuse = pdfsim::pdfsim_uint(opt.visibility_reuse);
+    base.bias_correction = opt.bias_correction;
     if (opt.beta >= 0.0) base.vmf_beta = float(opt.beta);
     if (opt.alpha >= 0.0) base.vmf_alpha = float(opt.alpha);
     if (opt.hybrid_scale >= 0.0) base.hybrid_count_scale = float(opt.hybrid_scale);
@@ -305,8 +413,9 @@ int main(int argc, char** argv)
         return 1;
     }
 
-    std::printf("pdfsim_cpu_frame: %dx%d pixels, %u frames x %u seeds, normalization %s, visibility reuse %s\n", opt.size,
-                opt.size, opt.frames, opt.seeds, normalization_name(base.normalization), base.visibility_reuse ? "on" : "off");
+    std::printf("pdfsim_cpu_frame: %dx%d pixels, %u frames x %u seeds, normalization %s, visibility reuse %s, bias correction %s\n",
+                opt.size, opt.size, opt.frames, opt.seeds, normalization_name(base.normalization), base.visibility_reuse ? "on" : "off",
+                base.bias_correction == pdfsim::PDFSIM_BIAS_CORRECTION_RAY_TRACED ? "ray_traced" : "off");
     std::printf("params: candidates %u, spatial %u x radius %.1f px, alpha %g, beta %g, hybrid N0 %g (count %s), "
                 "estimator %s, history cap %g\n",
                 base.initial_candidates, base.spatial_samples, double(base.spatial_radius), double(base.vmf_alpha),
@@ -321,6 +430,7 @@ int main(int argc, char** argv)
                 opt.frames / 2, opt.frames - 1);
 
     if (opt.sweep) return run_sweep(opt, scene, gbuffer, ref, base);
+    if (opt.bias_table) return run_bias_table(opt, scene, gbuffer, ref, base);
 
     const float exposure = reference_exposure(ref);
     std::size_t cleaned = 0;
@@ -344,6 +454,7 @@ int main(int argc, char** argv)
         cfg.params.heuristic = h;
         cfg.frames = opt.frames;
         cfg.stats_from_frame = opt.frames / 2;
+        cfg.spatial_uses_previous_lobes = opt.previous_lobes;
         ErrorMetrics all[2], contact[2];
         double seconds = 0.0, stage_rays = 0.0, final_rays = 0.0, nbrs = 0.0;
         RunResult first;
@@ -358,7 +469,7 @@ int main(int argc, char** argv)
             accumulate(all[1], r.rpp2.all, wgt);
             accumulate(contact[0], r.rpp1.contact, wgt);
             accumulate(contact[1], r.rpp2.contact, wgt);
-            stage_rays += r.stage_rays_per_pixel * wgt;
+            stage_rays += (r.stage_rays_per_pixel + r.correction_rays_per_pixel) * wgt;
             final_rays += r.final_rays_per_pixel * wgt;
             nbrs += r.neighbors_used * wgt;
             nonfinite += r.nonfinite;
@@ -378,7 +489,8 @@ int main(int argc, char** argv)
         io_ok = write_both(opt.out, name + "_2rpp_mean", to_float_image(first.rpp2.mean), opt.size, exposure, cleaned) && io_ok;
     }
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    std::printf("\n'rays' = shadow rays per pixel per frame actually traced (stages + final ray); 'nbrs' = spatial\n"
+    std::printf("\n'rays' = shadow rays per pixel per frame actually traced (stages, bias correction included, + final\n"
+                "ray); 'nbrs' = spatial\n"
                 "neighbours with nonzero confidence per pixel. Images (last frame and mean of the stats frames of\n"
                 "seed 0) in %s/. Total %.2f s.\n",
                 opt.out.c_str(), total);

@@ -53,6 +53,21 @@ pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface surface, pdfsim_ui
 // One shadow ray from the surface to the light sample in the current frame: true when unoccluded.
 pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv);
 
+// A shadow ray for the bias correction's MIS weights (PdfsimParams.bias_correction = RAY_TRACED):
+// true when the light sample is unoccluded from the surface. previous_frame = true: the surface is
+// from the previous frame's G-buffer and the light in its previous pose; trace against the previous
+// frame's geometry where the engine keeps it, else the current one (then occluders that moved
+// between the frames bias the temporal weights there). Contract: it may be cheaper and coarser
+// than pdfsim_bridge_visible (skip alpha testing or small occluders, a simpler acceleration
+// structure, a shorter ray) but must be *conservative*: it may return true where
+// pdfsim_bridge_visible returns false, never false where it returns true. The price of a false
+// "visible": at that sample the correction is lost (the weights count an input that cannot produce
+// the sample: the darkening of uncorrected pairwise MIS, there only) and an occluded sample may
+// keep W > 0 (light leaks at 1 ray per pixel). A false "occluded" would brighten or drop light, so
+// it is not allowed. Returning pdfsim_bridge_visible's answer is always correct.
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                               pdfsim_bool previous_frame);
+
 // The spatial pass's inputs at another pixel of the current frame: the reservoir after temporal
 // resampling and the pixel's mean-direction state. Return false when unavailable.
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir);

@@ -54,6 +54,14 @@ PDFSIM_FUNC pdfsim_float pdfsim_accept_material(PdfsimSurfaceInfo a, PdfsimSurfa
     return (rough_ok && albedo_ok) ? 1.0f : 0.0f;
 }
 
+// The connection-length part of the Lin test: 1 when connection_length > p.lin_min_distance, else
+// 0 (NaN rejects). It depends on the light sample, so the spatial pass applies it per sample
+// inside its MIS weights (pdfsim_spatial_lin_gate) rather than through pdfsim_accept_lin.
+PDFSIM_FUNC pdfsim_float pdfsim_lin_connection_gate(pdfsim_float connection_length, PdfsimParams p)
+{
+    return pdfsim_finite_or(connection_length, 0.0f) > p.lin_min_distance ? 1.0f : 0.0f;
+}
+
 // Lin et al. 2022-style gating [ReSTIR PT / GRIS], read for direct lighting: a neighbour's
 // light sample is reused only if both surfaces are rough (roughness > lin_min_roughness), the
 // neighbour's connection to its light sample is longer than lin_min_distance (scene units;
@@ -65,7 +73,7 @@ PDFSIM_FUNC pdfsim_float pdfsim_accept_lin(PdfsimSurfaceInfo a, PdfsimSurfaceInf
     pdfsim_float geo = pdfsim_accept_geometric(a, b, p.normal_threshold, p.depth_threshold);
     pdfsim_bool rough = pdfsim_clamp_finite(a.roughness, 0.0f, 1.0f) > p.lin_min_roughness &&
                         pdfsim_clamp_finite(b.roughness, 0.0f, 1.0f) > p.lin_min_roughness;
-    pdfsim_bool far_enough = pdfsim_finite_or(connection_length, 0.0f) > p.lin_min_distance;
+    pdfsim_bool far_enough = pdfsim_lin_connection_gate(connection_length, p) > 0.0f;
     return (rough && far_enough) ? geo : 0.0f;
 }
 

@@ -22,8 +22,19 @@ PDFSIM_CONST pdfsim_uint PDFSIM_HEURISTIC_HYBRID = 5u;      // similarity blende
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_INV_M = 0u;          // 1/M, biased (the talk's setting)
 PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE = 1u;       // pairwise MIS, neighbour kept iff acceptance >= 0.5
                                                                    // (PDFSIM_PAIRWISE_KEEP_THRESHOLD)
-PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE_SOFT = 2u;  // pairwise MIS, acceptance scales confidence (unbiased for
-                                                                   // acceptance independent of the merged samples, docs/math.md s.9)
+PDFSIM_CONST pdfsim_uint PDFSIM_NORMALIZATION_PAIRWISE_SOFT = 2u;  // pairwise MIS, acceptance scales confidence
+// Both pairwise modes are unbiased only when (a) the acceptance weights do not depend on the merged
+// samples and (b) the MIS weights see the same visibility as the reservoirs: with visibility_reuse = 0,
+// or with bias_correction = PDFSIM_BIAS_CORRECTION_RAY_TRACED. With visibility reuse on and no bias
+// correction an occluded sample has W = 0 while the weights count it as reachable: the image darkens
+// (measured -3.5 % image, -22 % contact shadow on the CPU scene; docs/math.md s.9).
+
+// PdfsimParams.bias_correction: what the MIS weights of the temporal and spatial merges know about
+// visibility [the modes are named after RTXDI's ReSTIR DI bias-correction modes].
+PDFSIM_CONST pdfsim_uint PDFSIM_BIAS_CORRECTION_OFF = 0u;         // weights use p^ without visibility (no extra rays)
+PDFSIM_CONST pdfsim_uint PDFSIM_BIAS_CORRECTION_RAY_TRACED = 1u;  // with visibility reuse on, weights use p^ V, V from
+                                                                  // pdfsim_bridge_visible_conservative (extra rays per
+                                                                  // pixel: temporal <= 2, spatial <= spatial_samples + 1)
 
 // PdfsimParams.acceptance: how a similarity S becomes an acceptance weight.
 PDFSIM_CONST pdfsim_uint PDFSIM_ACCEPTANCE_SOFT = 0u;  // weight S^beta
@@ -80,13 +91,15 @@ struct PdfsimParams
                                     // mode: 4 neighbours + own sample, docs/sources.md]
 
     pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30]
-    pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020]
+    pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020];
+                                    // biases the pairwise modes unless bias_correction = RAY_TRACED
     pdfsim_uint estimator_sample;   // PDFSIM_ESTIMATOR_SAMPLE_*; default SHARED (no extra ray [talk]; measured in docs/math.md s.7)
     pdfsim_uint frame_index;        // increments every frame; seeds the random streams
 
     pdfsim_uint viewport_width;     // pixels; neighbours outside the viewport are skipped
     pdfsim_uint viewport_height;    // pixels
-    pdfsim_uint reserved0;          // keeps the size a multiple of 16 bytes; write 0
+    pdfsim_uint bias_correction;    // PDFSIM_BIAS_CORRECTION_*; default OFF (no extra rays; the 1/M default is biased
+                                    // anyway); RAY_TRACED makes the pairwise modes unbiased with visibility reuse
     pdfsim_uint temporal_search_radius;  // pixels, 0..PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS; default 1. When the
                                     // reprojected pixel fails the temporal test, the (2r+1)^2 - 1 pixels around it
                                     // are tried ring by ring until one passes (0: no search). 1 covers what RTXDI's
@@ -152,13 +165,21 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.frame_index = 0u;
     p.viewport_width = 0u;
     p.viewport_height = 0u;
-    p.reserved0 = 0u;
+    p.bias_correction = PDFSIM_BIAS_CORRECTION_OFF;
     p.temporal_search_radius = 1u;
     p.temporal_normal_threshold = 0.5f;
     p.temporal_depth_threshold = 0.1f;
     p.reserved2 = 0u;
     p.reserved3 = 0u;
     return p;
+}
+
+// True when the merges put visibility into their MIS weights: p.bias_correction is RAY_TRACED and
+// visibility reuse is on (without visibility reuse no reservoir zeroes occluded samples, so the
+// unshadowed targets are already the right weights and no ray is needed).
+PDFSIM_FUNC pdfsim_bool pdfsim_bias_correction_active(PdfsimParams p)
+{
+    return p.bias_correction == PDFSIM_BIAS_CORRECTION_RAY_TRACED && p.visibility_reuse != 0u;
 }
 
 #endif  // PDFSIM_PARAMS_H

@@ -122,7 +122,9 @@ PDFSIM_FUNC void pdfsim_reservoir_cap_m(PDFSIM_INOUT(PdfsimReservoir) r, pdfsim_
 //   data.y  light_uv as 2 x unorm16 (u low, v high): 1.5e-5 steps on the light
 //   data.z  W as float32 bits
 //   data.w  M as half (low 16 bits; exact for integers up to 2048) and target as half (high;
-//           clamped to 65504). weight_sum is not stored: it is 0 after finalize.
+//           clamped to 65504: informational only, no stage reads it; the stages re-evaluate p^
+//           through pdfsim_bridge_target, so HDR targets keep consistent MIS weights).
+//           weight_sum is not stored: it is 0 after finalize.
 PDFSIM_FUNC PdfsimPackedReservoir pdfsim_reservoir_pack(PdfsimReservoir r)
 {
     PdfsimPackedReservoir p;

@@ -46,20 +46,47 @@ struct PdfsimSpatialResult
     PdfsimReservoir reservoir;   // merged reservoir (store it for shading and as next history)
     pdfsim_uint neighbors_used;  // neighbours with a nonzero effective confidence
     pdfsim_float acceptance_sum; // sum of the acceptance weights of the visited neighbours
+    pdfsim_uint shadow_rays;     // rays traced here (pdfsim_bridge_visible_conservative; 0 without bias correction)
 };
+
+// The Lin connection-length gate of sample (light_id, light_uv) seen from `surface`: 1 when the
+// heuristic is not PDFSIM_HEURISTIC_LIN or the connection is longer than p.lin_min_distance, else 0.
+// The spatial pass evaluates it at every sample its MIS weights evaluate (a function of the sample,
+// not of which neighbour drew it), so it keeps the pairwise weights a partition of unity.
+PDFSIM_FUNC pdfsim_float pdfsim_spatial_lin_gate(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                                PdfsimParams p)
+{
+    if (p.heuristic != PDFSIM_HEURISTIC_LIN) return 1.0f;
+    if (light_id == PDFSIM_INVALID_LIGHT) return 0.0f;
+    return pdfsim_lin_connection_gate(pdfsim_safe_length(pdfsim_bridge_sample_vector(surface, light_id, light_uv, false)), p);
+}
 
 // Spatial resampling of the pixel's reservoir `canonical` (after temporal resampling) with
 // p.spatial_samples neighbours (<= PDFSIM_MAX_SPATIAL_SAMPLES) within p.spatial_radius pixels.
 // Each neighbour's acceptance weight a (pdfsim_acceptance_with_lobes, the pixel's own lobe fitted
-// once) under p.heuristic scales its
-// confidence (pdfsim_effective_confidence). Normalizations:
-//  - PDFSIM_NORMALIZATION_INV_M: weights p^_c(y_i) W_i M'_i and W = sum / (p^_c(y) sum M'):
+// once) under p.heuristic scales its confidence (pdfsim_effective_confidence): M'_i. With
+// PDFSIM_HEURISTIC_LIN the connection-length part of the test is not in a but in a per-sample gate
+// g(x) (pdfsim_spatial_lin_gate), so a neighbour's confidence at sample x is g(x) M'_i.
+// Normalizations:
+//  - PDFSIM_NORMALIZATION_INV_M: weights p^_c(y_i) W_i g(y_i) M'_i and W = sum / (p^_c(y) sum M'):
 //    the talk's biased setting (a neighbour whose sample is occluded here still counts in M);
+//    with bias correction (below) M becomes Z(y) = M_c + g(y) sum_i M'_i [p^_i(y) V_i(y) > 0], the
+//    confidences of the inputs that can produce the selected y [1/Z, Bitterli 2020 Alg. 6];
 //  - PDFSIM_NORMALIZATION_PAIRWISE(_SOFT): pairwise MIS with confidence weights. With
-//    M_n = sum_i M'_i:  m_i(y_i) = M'_i p^_i(y_i) / (M_n p^_i(y_i) + M_c p^_c(y_i)) and
-//    m_c(y_c) = sum_i (M'_i / M_n) M_c p^_c(y_c) / (M_n p^_i(y_c) + M_c p^_c(y_c)) (1 when M_n = 0).
-//    The weights sum to 1 for every sample whatever the M'_i, so the merge stays unbiased for
-//    any acceptance weights that do not depend on the merged samples (docs/math.md).
+//    M_n = sum_i M'_i and q_i(x) = g(x) p^_i(x) V_i(x):
+//      m_i(y_i) = M'_i q_i(y_i) / (M_n q_i(y_i) + M_c p^_c(y_i)),
+//      m_c(y_c) = sum_i (M'_i / M_n) M_c p^_c(y_c) / (M_n q_i(y_c) + M_c p^_c(y_c)) (1 when M_n = 0).
+//    The weights sum to 1 for every sample whatever the M'_i, so the merge is unbiased when the
+//    acceptance weights do not depend on the merged samples and the weights' visibility V_i is that
+//    of the reservoirs (docs/math.md s.9).
+// Visibility in the weights: V_i = 1 (the unshadowed target) unless bias correction is active
+// (p.bias_correction == PDFSIM_BIAS_CORRECTION_RAY_TRACED and p.visibility_reuse != 0: only then do
+// the reservoirs hold W = 0 for occluded samples). Active, it traces (pdfsim_bridge_visible_conservative)
+// from each used neighbour's surface to the canonical sample (V_i(y_c); V_i(y_i) = 1 because a
+// reservoir with W > 0 holds a sample visible at its own surface), or for 1/M to the selected sample,
+// and once from this surface to the selected sample when it came from a neighbour, zeroing W when
+// occluded, so the output again holds a visible sample (for shading at 1 ray per pixel and as the
+// next frame's history): at most p.spatial_samples + 1 rays, counted in shadow_rays.
 // The lobe states are read, never changed: the estimate stays per pixel. Spatial random stream.
 PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canonical, PdfsimBridgeSurface surface,
                                                          PdfsimLobeState lobe, pdfsim_uint2 pixel, PdfsimParams p)
@@ -73,6 +100,8 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     pdfsim_int vw = pdfsim_int(min(p.viewport_width, 0x3fffffffu));
     pdfsim_int vh = pdfsim_int(min(p.viewport_height, 0x3fffffffu));
     pdfsim_float rotation = pdfsim_rng_next(rng);
+    pdfsim_bool corrected = pdfsim_bias_correction_active(p);
+    pdfsim_bool lin = p.heuristic == PDFSIM_HEURISTIC_LIN;
 
     PdfsimNeighborInfo self_info;
     self_info.surface = pdfsim_bridge_surface_info(surface);
@@ -80,7 +109,7 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     self_info.reservoir_m = pdfsim_sanitize_weight(canonical.M);
     self_info.connection_length = 0.0f;
     pdfsim_bool lobes_used = pdfsim_heuristic_uses_lobes(p);
-    // The pixel's own comparison lobe, fitted once for all neighbours.
+    // The pixel's own comparison lobe, fitted once for all neighbours (no ?: on structs: DXC).
     PdfsimVmf self_lobe = pdfsim_vmf_uniform();
     if (lobes_used) self_lobe = pdfsim_comparison_lobe(self_info.lobe, p);
 
@@ -91,6 +120,7 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     PdfsimSpatialResult res;
     res.neighbors_used = 0u;
     res.acceptance_sum = 0.0f;
+    res.shadow_rays = 0u;
     for (pdfsim_uint j = 0u; j < PDFSIM_MAX_SPATIAL_SAMPLES; ++j)
     {
         nb_pixel[j] = pdfsim_int2(0, 0);
@@ -111,9 +141,8 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         other.surface = pdfsim_bridge_surface_info(ns);
         other.lobe = pdfsim_lobe_state_sanitize(nl);
         other.reservoir_m = pdfsim_sanitize_weight(nr.M);
-        other.connection_length = nr.light_id != PDFSIM_INVALID_LIGHT
-                                      ? pdfsim_safe_length(pdfsim_bridge_sample_vector(surface, nr.light_id, nr.light_uv, false))
-                                      : 0.0f;
+        // Lin: the connection-length gate is applied per sample in pass 2; here it always passes.
+        other.connection_length = lin ? PDFSIM_FLT_MAX : 0.0f;
         PdfsimVmf other_lobe = pdfsim_vmf_uniform();
         if (lobes_used) other_lobe = pdfsim_comparison_lobe(other.lobe, p);
         pdfsim_float a = pdfsim_acceptance_with_lobes(self_info, other, self_lobe, other_lobe, p);
@@ -127,9 +156,13 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     pdfsim_float mc = pdfsim_sanitize_weight(canonical.M);
     pdfsim_bool c_has = canonical.light_id != PDFSIM_INVALID_LIGHT;
     pdfsim_float tc_c = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, canonical.light_id, canonical.light_uv, false)) : 0.0f;
+    pdfsim_float g_c = pdfsim_spatial_lin_gate(surface, canonical.light_id, canonical.light_uv, p);
+    // Rays to the canonical sample are needed only when its weight can matter.
+    pdfsim_bool c_contributes = c_has && canonical.W > 0.0f && tc_c > 0.0f;
     pdfsim_bool inv_m = p.normalization == PDFSIM_NORMALIZATION_INV_M;
     PdfsimReservoir r = pdfsim_reservoir_empty();
     pdfsim_float m_c_weight = 0.0f;  // pairwise: the canonical sample's MIS weight
+    pdfsim_int selected = -1;        // which input the merged reservoir holds: -1 canonical, else j
     for (pdfsim_uint j2 = 0u; j2 < PDFSIM_MAX_SPATIAL_SAMPLES; ++j2)
     {
         if (j2 >= k) continue;
@@ -141,29 +174,64 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         nr = pdfsim_reservoir_sanitize(nr);
         pdfsim_bool n_has = nr.light_id != PDFSIM_INVALID_LIGHT;
         pdfsim_float ti_c = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, nr.light_id, nr.light_uv, false)) : 0.0f;
+        pdfsim_float g_i = pdfsim_spatial_lin_gate(surface, nr.light_id, nr.light_uv, p);
         if (inv_m)
         {
-            pdfsim_reservoir_combine(r, nr, ti_c, nb_conf[j2], nb_conf[j2], pdfsim_rng_next(rng));
+            if (pdfsim_reservoir_combine(r, nr, ti_c, g_i * nb_conf[j2], g_i * nb_conf[j2], pdfsim_rng_next(rng)))
+                selected = pdfsim_int(j2);
             continue;
         }
-        pdfsim_float ti_i = n_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(ns, nr.light_id, nr.light_uv, false)) : 0.0f;
-        pdfsim_float tc_i = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(ns, canonical.light_id, canonical.light_uv, false)) : 0.0f;
+        pdfsim_float ti_i = n_has ? g_i * pdfsim_sanitize_weight(pdfsim_bridge_target(ns, nr.light_id, nr.light_uv, false)) : 0.0f;
+        pdfsim_float tc_i = c_has ? g_c * pdfsim_sanitize_weight(pdfsim_bridge_target(ns, canonical.light_id, canonical.light_uv, false)) : 0.0f;
+        if (corrected && c_contributes && tc_i > 0.0f)
+        {
+            res.shadow_rays += 1u;
+            if (!pdfsim_bridge_visible_conservative(ns, canonical.light_id, canonical.light_uv, false)) tc_i = 0.0f;
+        }
         pdfsim_float di = m_n * ti_i + mc * ti_c;
         pdfsim_float wi = di > 0.0f ? nb_conf[j2] * ti_i / di : 0.0f;
         pdfsim_float dc = m_n * tc_i + mc * tc_c;
         m_c_weight += dc > 0.0f ? (nb_conf[j2] / m_n) * mc * tc_c / dc : 0.0f;
-        pdfsim_reservoir_combine(r, nr, ti_c, wi, nb_conf[j2], pdfsim_rng_next(rng));
+        if (pdfsim_reservoir_combine(r, nr, ti_c, wi, g_i * nb_conf[j2], pdfsim_rng_next(rng))) selected = pdfsim_int(j2);
     }
     if (inv_m)
     {
-        pdfsim_reservoir_combine(r, canonical, tc_c, mc, mc, pdfsim_rng_next(rng));
-        pdfsim_reservoir_finalize(r, r.M);
+        if (pdfsim_reservoir_combine(r, canonical, tc_c, mc, mc, pdfsim_rng_next(rng))) selected = -1;
+        pdfsim_float z = r.M;
+        if (corrected && r.light_id != PDFSIM_INVALID_LIGHT)
+        {
+            // 1/Z: count only the inputs that can produce the selected sample y.
+            pdfsim_float g_y = pdfsim_spatial_lin_gate(surface, r.light_id, r.light_uv, p);
+            z = mc;
+            for (pdfsim_uint j3 = 0u; j3 < PDFSIM_MAX_SPATIAL_SAMPLES; ++j3)
+            {
+                if (j3 >= k) continue;
+                if (!(nb_conf[j3] > 0.0f)) continue;
+                PdfsimBridgeSurface ns = surface;  // initialized: DXC -Wall warns on uninitialized out arguments
+                if (!pdfsim_bridge_load_surface(nb_pixel[j3], false, ns)) continue;
+                pdfsim_float t = g_y * pdfsim_sanitize_weight(pdfsim_bridge_target(ns, r.light_id, r.light_uv, false));
+                if (!(t > 0.0f)) continue;
+                if (pdfsim_int(j3) != selected)
+                {
+                    res.shadow_rays += 1u;
+                    if (!pdfsim_bridge_visible_conservative(ns, r.light_id, r.light_uv, false)) continue;
+                }
+                z += nb_conf[j3];
+            }
+        }
+        pdfsim_reservoir_finalize(r, z);
     }
     else
     {
-        if (!(m_n > 0.0f)) m_c_weight = 1.0f;
-        pdfsim_reservoir_combine(r, canonical, tc_c, m_c_weight, mc, pdfsim_rng_next(rng));
+        if (!(m_n > 0.0f) || !(g_c > 0.0f)) m_c_weight = 1.0f;
+        if (pdfsim_reservoir_combine(r, canonical, tc_c, m_c_weight, mc, pdfsim_rng_next(rng))) selected = -1;
         pdfsim_reservoir_finalize(r, 1.0f);
+    }
+    // Bias correction: the output holds a sample visible here (a neighbour's sample may not be).
+    if (corrected && selected >= 0 && pdfsim_reservoir_has_sample(r))
+    {
+        res.shadow_rays += 1u;
+        if (!pdfsim_bridge_visible_conservative(surface, r.light_id, r.light_uv, false)) r.W = 0.0f;
     }
     res.reservoir = r;
     return res;

@@ -38,6 +38,7 @@ struct PdfsimTemporalResult
     PdfsimLobeState lobe;       // updated lobe state (store it for the next frame)
     pdfsim_bool disoccluded;    // no history was used: reservoir and lobe restarted
     pdfsim_int2 previous_pixel; // the previous-frame pixel whose history was merged; (-1, -1) if none
+    pdfsim_uint shadow_rays;    // rays traced here (pdfsim_bridge_visible_conservative; 0 without bias correction)
 };
 
 // The previous-frame pixel under the point seen through `pixel`: floor(pixel + 0.5 + motion.xy),
@@ -164,6 +165,8 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 //    with confidence weights (both pairwise modes; the history is the one "neighbour"), which is
 //    unbiased; the history's target is evaluated at the previous surface with the previous
 //    light pose;
+//  - with bias correction (pdfsim_bias_correction_active) the weights see the conservative
+//    visibility of the samples they evaluate, at most 2 rays, counted in shadow_rays;
 //  - the lobe state advances with this frame's estimator sample (pdfsim_lobe_state_update).
 // Uses the temporal random stream.
 PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, PdfsimBridgeSurface surface,
@@ -177,6 +180,7 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     res.lobe = pdfsim_lobe_state_sanitize(history.lobe);
     res.disoccluded = !(history_input.history_valid && history.found);
     res.previous_pixel = res.disoccluded ? pdfsim_int2(-1, -1) : history.pixel;
+    res.shadow_rays = 0u;
     if (res.disoccluded)
     {
         res.lobe = pdfsim_lobe_state_reset();
@@ -196,30 +200,58 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     }
 
     // Targets of both samples at the current surface (and, for MIS, at the previous one).
-    pdfsim_float tc_c = pdfsim_sanitize_weight(current.target);
+    pdfsim_bool c_has = current.light_id != PDFSIM_INVALID_LIGHT;
+    pdfsim_float tc_c = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, current.light_id, current.light_uv, false)) : 0.0f;
     pdfsim_float th_c = h_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, h.light_id, h.light_uv, false)) : 0.0f;
     pdfsim_float mc = pdfsim_sanitize_weight(current.M);
     pdfsim_float mh = pdfsim_sanitize_weight(h.M);
+    pdfsim_bool corrected = pdfsim_bias_correction_active(p);
+    pdfsim_bool inv_m = p.normalization == PDFSIM_NORMALIZATION_INV_M;
     PdfsimReservoir r = pdfsim_reservoir_empty();
-    if (p.normalization == PDFSIM_NORMALIZATION_INV_M)
+    pdfsim_bool took_current = false;
+    pdfsim_bool took_history = false;
+    if (inv_m)
     {
-        pdfsim_reservoir_combine(r, current, tc_c, mc, mc, pdfsim_rng_next(rng));
-        pdfsim_reservoir_combine(r, h, th_c, mh, mh, pdfsim_rng_next(rng));
-        pdfsim_reservoir_finalize(r, r.M);
+        took_current = pdfsim_reservoir_combine(r, current, tc_c, mc, mc, pdfsim_rng_next(rng));
+        took_history = pdfsim_reservoir_combine(r, h, th_c, mh, mh, pdfsim_rng_next(rng));
+        pdfsim_float z = r.M;
+        if (corrected && took_current && !took_history && mh > 0.0f)
+        {
+            // 1/Z: the history counts only if it could have produced the current sample.
+            pdfsim_float tc_p = pdfsim_sanitize_weight(pdfsim_bridge_target(previous_surface, current.light_id, current.light_uv, true));
+            pdfsim_bool reachable = tc_p > 0.0f;
+            if (reachable)
+            {
+                res.shadow_rays += 1u;
+                reachable = pdfsim_bridge_visible_conservative(previous_surface, current.light_id, current.light_uv, true);
+            }
+            if (!reachable) z = mc;
+        }
+        pdfsim_reservoir_finalize(r, z);
     }
     else
     {
-        pdfsim_float tc_p = current.light_id != PDFSIM_INVALID_LIGHT
-                                ? pdfsim_sanitize_weight(pdfsim_bridge_target(previous_surface, current.light_id, current.light_uv, true))
-                                : 0.0f;
+        pdfsim_float tc_p = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(previous_surface, current.light_id, current.light_uv, true))
+                                  : 0.0f;
         pdfsim_float th_p = h_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(previous_surface, h.light_id, h.light_uv, true)) : 0.0f;
+        if (corrected && current.W > 0.0f && tc_c > 0.0f && tc_p > 0.0f && mh > 0.0f)
+        {
+            res.shadow_rays += 1u;
+            if (!pdfsim_bridge_visible_conservative(previous_surface, current.light_id, current.light_uv, true)) tc_p = 0.0f;
+        }
         pdfsim_float dc = mc * tc_c + mh * tc_p;
         pdfsim_float dh = mh * th_p + mc * th_c;
         pdfsim_float wc = dc > 0.0f ? mc * tc_c / dc : 0.0f;
         pdfsim_float wh = dh > 0.0f ? mh * th_p / dh : 0.0f;
-        pdfsim_reservoir_combine(r, current, tc_c, wc, mc, pdfsim_rng_next(rng));
-        pdfsim_reservoir_combine(r, h, th_c, wh, mh, pdfsim_rng_next(rng));
+        took_current = pdfsim_reservoir_combine(r, current, tc_c, wc, mc, pdfsim_rng_next(rng));
+        took_history = pdfsim_reservoir_combine(r, h, th_c, wh, mh, pdfsim_rng_next(rng));
         pdfsim_reservoir_finalize(r, 1.0f);
+    }
+    // Bias correction: the output holds a sample visible here (the history's may not be).
+    if (corrected && took_history && pdfsim_reservoir_has_sample(r))
+    {
+        res.shadow_rays += 1u;
+        if (!pdfsim_bridge_visible_conservative(surface, r.light_id, r.light_uv, false)) r.W = 0.0f;
     }
     res.reservoir = r;
     pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);

@@ -369,7 +369,7 @@ inline pdfsim::PdfsimParams adversarial_params(Rng& r)
     u(p.estimator_sample, 2);
     if (r.coin(0.1)) p.viewport_width = any_uint(r);
     if (r.coin(0.1)) p.viewport_height = any_uint(r);
-    if (r.coin(0.1)) p.reserved0 = r.u32();
+    u(p.bias_correction, 2);  // OFF, RAY_TRACED (active with visibility reuse) or garbage
     if (r.coin(0.5)) p.temporal_search_radius = r.below(4);
     else if (r.coin(0.1)) p.temporal_search_radius = any_uint(r);
     f(p.temporal_normal_threshold);

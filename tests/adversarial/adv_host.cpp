@@ -146,7 +146,7 @@ TEST_CASE("adversarial: validate_params rejects 0/1 fields outside {0, 1} and no
     expect_rejected({
         ADV_BAD_U(large_sharpness_approx, 2u), ADV_BAD_U(large_sharpness_approx, 0xffffffffu),
         ADV_BAD_U(visibility_reuse, 2u), ADV_BAD_U(visibility_reuse, 0xffffffffu),
-        ADV_BAD_U(reserved0, 1u), ADV_BAD_U(reserved0, 0xffffffffu),
+        ADV_BAD_U(bias_correction, 2u), ADV_BAD_U(bias_correction, 0xffffffffu),
         ADV_BAD_U(reserved2, 1u), ADV_BAD_U(reserved2, 0xffffffffu),
         ADV_BAD_U(reserved3, 1u), ADV_BAD_U(reserved3, 0x80000000u),
     });

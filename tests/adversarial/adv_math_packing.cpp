@@ -460,7 +460,7 @@ TEST_CASE("adversarial: params.h defaults", "[adversarial][params]")
     CHECK(p.spatial_samples <= PDFSIM_MAX_SPATIAL_SAMPLES);
     CHECK(p.estimator_cap >= 1.0f);
     CHECK(p.estimator_cap <= PDFSIM_LOBE_MAX_COUNT - 1.0f);
-    CHECK(p.reserved0 == 0u);
+    CHECK(p.bias_correction == PDFSIM_BIAS_CORRECTION_OFF);
     CHECK(p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS);
     CHECK(p.reserved2 == 0u);
     CHECK(p.reserved3 == 0u);

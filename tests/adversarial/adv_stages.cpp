@@ -26,7 +26,7 @@ struct PdfsimBridgeSurface
 struct Calls
 {
     std::uint32_t load_surface = 0, surface_info = 0, sample_light = 0, target = 0, sample_vector = 0, visible = 0,
-                  load_reservoir = 0, load_lobe = 0, motion_vector = 0, load_history = 0;
+                  load_reservoir = 0, load_lobe = 0, visible_conservative = 0, motion_vector = 0, load_history = 0;
     std::uint32_t load_outside_viewport = 0, load_centre = 0;
 };
 struct State
@@ -134,6 +134,14 @@ pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light
     return r.coin(0.7);
 }
 
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                               pdfsim_bool previous_frame)
+{
+    ++g.calls.visible_conservative;
+    adv::Rng r = source(mix(mix(6, surface.seed), mix(light_id, mix(adv::fbits(light_uv.x), mix(adv::fbits(light_uv.y), previous_frame)))));
+    return r.coin(0.8);
+}
+
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PdfsimReservoir& reservoir)
 {
     ++g.calls.load_reservoir;
@@ -182,7 +190,6 @@ pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PdfsimReservoir& reser
     lobe = g.history_lobe;
     return !r.coin(g.fail);
 }
-
 
 }  // namespace adv_bridge
 
@@ -361,7 +368,7 @@ PdfsimTemporalResult run_temporal(StageChecks& F, adv::Rng& rng, const PdfsimPar
     const std::uint32_t r = std::min(p.temporal_search_radius, PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS);
     const std::uint32_t window = (2u * r + 1u) * (2u * r + 1u);
     ADV_EXPECT(F.temp_calls,
-               c.surface_info <= 1u + window && c.sample_vector <= 2u && c.target <= 3u && c.visible == 0u && c.sample_light == 0u &&
+               c.surface_info <= 1u + window && c.sample_vector <= 2u && c.target <= 4u && c.visible == 0u && c.sample_light == 0u &&
                    c.load_surface <= window && c.motion_vector <= 1u && c.load_history <= 1u && c.load_reservoir == 0u &&
                    c.load_lobe == 0u && c.load_outside_viewport == 0u,
                "bridge calls" + in());
@@ -385,6 +392,10 @@ PdfsimTemporalResult run_temporal(StageChecks& F, adv::Rng& rng, const PdfsimPar
             ADV_EXPECT(F_main, std::abs(res.previous_pixel.x - cx) <= r + 0.5 && std::abs(res.previous_pixel.y - cy) <= r + 0.5,
                        "previous_pixel farther than the search radius from the reprojected pixel" + in());
     }
+    // Bias correction: at most 2 conservative rays, all counted, none without the correction.
+    ADV_EXPECT(F.temp_calls,
+               c.visible_conservative == res.shadow_rays && res.shadow_rays <= (pdfsim_bias_correction_active(p) ? 2u : 0u),
+               "bias-correction rays" + in());
     return res;
 }
 
@@ -414,9 +425,12 @@ PdfsimSpatialResult run_spatial(StageChecks& F, adv::Rng& rng, const PdfsimParam
                "an empty reservoir (PDFSIM_INVALID_LIGHT) with W > 0" + in());
     const auto& c = g.calls;
     ADV_EXPECT(F.spat_calls,
-               c.load_surface <= 2u * k && c.load_reservoir <= 2u * k && c.load_lobe <= k && c.surface_info <= 1u + k &&
-                   c.sample_vector <= k && c.target <= 1u + 3u * k && c.visible == 0u && c.sample_light == 0u,
+               c.load_surface <= 3u * k && c.load_reservoir <= 2u * k && c.load_lobe <= k && c.surface_info <= 1u + k &&
+                   c.sample_vector <= k + 2u && c.target <= 1u + 3u * k && c.visible == 0u && c.sample_light == 0u,
                "bridge calls" + in());
+    ADV_EXPECT(F.spat_calls,
+               c.visible_conservative == res.shadow_rays && res.shadow_rays <= (pdfsim_bias_correction_active(p) ? k + 1u : 0u),
+               "bias-correction rays" + in());
     ADV_EXPECT(F.spat_calls, c.load_outside_viewport == 0u, "a neighbour outside the viewport was loaded" + in());
     ADV_EXPECT(F.spat_calls, c.load_centre == 0u, "the centre pixel was loaded as its own neighbour" + in());
     return res;

@@ -35,6 +35,7 @@ float pdfsim_bridge_target(PdfsimBridgeSurface s, uint light_id, float2 light_uv
     return max(dot(normalize(v), s.normal), 0.0) / max(dot(v, v), 1e-4);
 }
 bool pdfsim_bridge_visible(PdfsimBridgeSurface s, uint light_id, float2 light_uv) { return true; }
+bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface s, uint light_id, float2 light_uv, bool previous_frame) { return true; }
 bool pdfsim_bridge_load_reservoir(int2 pixel, out PdfsimReservoir r)
 {
     r = pdfsim_reservoir_unpack(g_temporal[pixel.y * g.params.viewport_width + pixel.x]);

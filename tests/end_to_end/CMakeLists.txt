@@ -10,6 +10,11 @@ pdfsim_add_catch_test(pdfsim_end_to_end_tests LABEL cpu
     SOURCES test_end_to_end.cpp
     LIBS pdfsim_cpu_scene)
 
+# Bias with visibility reuse: the bias-correction mode through the real stages (test_bias.cpp).
+pdfsim_add_catch_test(pdfsim_bias_tests LABEL cpu
+    SOURCES test_bias.cpp
+    LIBS pdfsim_cpu_scene)
+
 # Temporal reprojection with a moving camera: the stage's disocclusions against the geometry.
 pdfsim_add_catch_test(pdfsim_reprojection_tests LABEL cpu
     SOURCES test_reprojection.cpp

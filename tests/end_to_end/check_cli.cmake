@@ -15,6 +15,13 @@ if(NOT out MATCHES "geometric +1 +\\|")
     message(FATAL_ERROR "no error table in the output:\n${out}")
 endif()
 
+# The bias table (docs/math.md s.9) on a tiny run: every row, rays counted consistently.
+execute_process(COMMAND "${EXE}" --size 16 --frames 2 --seeds 2 --quadrature 4 --heuristic geometric --bias-table --out "${OUT}"
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "\\| pairwise_soft \\| ray_traced \\| on \\| geometric \\|")
+    message(FATAL_ERROR "--bias-table: exit ${rc}\n${out}\n${err}")
+endif()
+
 execute_process(COMMAND "${EXE}" --help RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "usage:")
     message(FATAL_ERROR "--help: exit ${rc}\n${out}\n${err}")
@@ -29,7 +36,9 @@ set(bad_5 --bogus)
 set(bad_6 --normalization 1/m)
 set(bad_7 --beta nan)
 set(bad_8 --heuristic ",")
-foreach(i RANGE 8)
+set(bad_9 --bias-correction rtxdi)
+set(bad_10 --bias-correction)
+foreach(i RANGE 10)
     execute_process(COMMAND "${EXE}" ${bad_${i}} --out "${OUT}/bad"
         RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
     if(NOT rc EQUAL 2)

@@ -179,7 +179,7 @@ namespace {
     X(roughness_threshold) X(albedo_threshold) X(lin_min_roughness) X(lin_min_distance) X(vmf_alpha) X(vmf_beta) \
     X(hard_threshold) X(large_sharpness_approx) X(hybrid_count_scale) X(estimator_cap) X(moving_light_lambda) \
     X(history_cap) X(initial_candidates) X(spatial_samples) X(spatial_radius) X(visibility_reuse) X(estimator_sample) \
-    X(frame_index) X(viewport_width) X(viewport_height) X(reserved0) X(temporal_search_radius) \
+    X(frame_index) X(viewport_width) X(viewport_height) X(bias_correction) X(temporal_search_radius) \
     X(temporal_normal_threshold) X(temporal_depth_threshold) X(reserved2) X(reserved3)
 
 template <class T>

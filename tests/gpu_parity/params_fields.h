@@ -29,7 +29,7 @@
     PARAMS_STORE((O) + 23u, (P).frame_index); \
     PARAMS_STORE((O) + 24u, (P).viewport_width); \
     PARAMS_STORE((O) + 25u, (P).viewport_height); \
-    PARAMS_STORE((O) + 26u, (P).reserved0); \
+    PARAMS_STORE((O) + 26u, (P).bias_correction); \
     PARAMS_STORE((O) + 27u, (P).temporal_search_radius); \
     PARAMS_STORE((O) + 28u, PARAMS_BITS((P).temporal_normal_threshold)); \
     PARAMS_STORE((O) + 29u, PARAMS_BITS((P).temporal_depth_threshold)); \

@@ -214,6 +214,7 @@ PDFSIM_FUNC PdfsimParams parity_stage_params(pdfsim_uint row)
     p.history_cap = parity_pick_cap((b >> 15u) & 7u);
     p.moving_light_lambda = parity_pick_lambda((b >> 18u) & 7u);
     p.viewport_width = ((b >> 21u) & 1u) != 0u ? 12u : 16u;
+    p.bias_correction = (b >> 22u) & 1u;
     p.viewport_height = 16u;
     p.temporal_search_radius = (b >> 23u) & 3u;  // 3 tests the clamp
     pdfsim_uint dt = (b >> 25u) & 3u;
@@ -348,7 +349,7 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_U(o + 23u, p.frame_index);
         PARITY_STORE_U(o + 24u, p.viewport_width);
         PARITY_STORE_U(o + 25u, p.viewport_height);
-        PARITY_STORE_U(o + 26u, p.reserved0);
+        PARITY_STORE_U(o + 26u, p.bias_correction);
         PARITY_STORE_U(o + 27u, p.temporal_search_radius);
         PARITY_STORE_X(o + 28u, p.temporal_normal_threshold);
         PARITY_STORE_X(o + 29u, p.temporal_depth_threshold);
@@ -637,8 +638,9 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         parity_out_reservoir(o + 1u, tr.reservoir);
         parity_out_lobe(o + 8u, tr.lobe);
         PARITY_STORE_U(o + 13u, parity_bool(tr.disoccluded));
-        PARITY_STORE_U(o + 14u, pdfsim_uint(tr.previous_pixel.x));
-        PARITY_STORE_U(o + 15u, pdfsim_uint(tr.previous_pixel.y));
+        PARITY_STORE_U(o + 14u, tr.shadow_rays);
+        PARITY_STORE_U(o + 15u, pdfsim_uint(tr.previous_pixel.x));
+        PARITY_STORE_U(o + 16u, pdfsim_uint(tr.previous_pixel.y));
         break;
     }
 #endif
@@ -654,6 +656,12 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         parity_out_reservoir(o + 1u, sr.reservoir);
         PARITY_STORE_U(o + 8u, sr.neighbors_used);
         PARITY_STORE_F(o + 9u, sr.acceptance_sum);
+        PARITY_STORE_U(o + 10u, sr.shadow_rays);
+        // The bias-correction and Lin-gate helpers the stage uses, on the same row.
+        PdfsimParams sp = parity_stage_params(row);
+        PARITY_STORE_U(o + 11u, parity_bool(pdfsim_bias_correction_active(sp)));
+        PARITY_STORE_F(o + 12u, pdfsim_spatial_lin_gate(s, sr.reservoir.light_id, sr.reservoir.light_uv, sp));
+        PARITY_STORE_F(o + 13u, pdfsim_lin_connection_gate(parity_f(row, 5u), sp));
         break;
     }
     case 97u:
@@ -685,8 +693,9 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         parity_out_reservoir(o + 1u, tr.reservoir);
         parity_out_lobe(o + 8u, tr.lobe);
         PARITY_STORE_U(o + 13u, parity_bool(tr.disoccluded));
-        PARITY_STORE_U(o + 14u, pdfsim_uint(tr.previous_pixel.x));
-        PARITY_STORE_U(o + 15u, pdfsim_uint(tr.previous_pixel.y));
+        PARITY_STORE_U(o + 14u, tr.shadow_rays);
+        PARITY_STORE_U(o + 15u, pdfsim_uint(tr.previous_pixel.x));
+        PARITY_STORE_U(o + 16u, pdfsim_uint(tr.previous_pixel.y));
         break;
     }
     case 98u:
@@ -761,6 +770,8 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         parity_out_lobe(o + 10u, tr.lobe);
         PARITY_STORE_U(o + 15u, parity_bool(tr.disoccluded));
         PARITY_STORE_U(o + 16u, ir.shadow_rays);
+        PARITY_STORE_U(o + 17u, tr.shadow_rays);
+        PARITY_STORE_U(o + 18u, sr.shadow_rays);
         break;
     }
 #endif

@@ -150,6 +150,15 @@ pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light
     return !(t1 > 0.0f && t0 < 1.0f);
 }
 
+// Conservative visibility: the exact segment test (the sphere does not move between frames, so
+// previous_frame changes nothing).
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                               pdfsim_bool previous_frame)
+{
+    pdfsim_bool v = pdfsim_bridge_visible(surface, light_id, light_uv);
+    return previous_frame ? v : v;  // (uses the parameter: C++ -Wunused-parameter, no (void) in shaders)
+}
+
 PDFSIM_FUNC pdfsim_int parity_scene_base(pdfsim_int2 pixel)
 {
     return (pixel.y * PARITY_GB_SIZE + pixel.x) * PARITY_SCENE_WORDS;

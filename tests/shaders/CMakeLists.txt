@@ -18,7 +18,7 @@ set(_pdfsim_hdr_bridge_headers bridge initial_sampling temporal_resampling spati
 # Every function of bridge.h; the negative tests leave out each body in turn.
 set(_pdfsim_hdr_bridge_functions
     pdfsim_bridge_load_surface pdfsim_bridge_surface_info pdfsim_bridge_sample_light
-    pdfsim_bridge_target pdfsim_bridge_sample_vector pdfsim_bridge_visible
+    pdfsim_bridge_target pdfsim_bridge_sample_vector pdfsim_bridge_visible pdfsim_bridge_visible_conservative
     pdfsim_bridge_load_reservoir pdfsim_bridge_load_lobe_state
     pdfsim_bridge_motion_vector pdfsim_bridge_load_history)
 

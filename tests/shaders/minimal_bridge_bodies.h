@@ -62,6 +62,14 @@ pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uint light
 }
 #endif
 
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_visible_conservative
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
+                                               pdfsim_bool previous_frame)
+{
+    return previous_frame || light_id == 0u || light_uv.x > surface.roughness;
+}
+#endif
+
 #ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_load_reservoir
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir)
 {

@@ -6,4 +6,5 @@ pdfsim_add_catch_test(statistics_tests LABEL cpu SOURCES
     ris_unbiased.cpp
     initial_sampling_unbiased.cpp
     spatial_unbiased.cpp
-    temporal_unbiased.cpp)
+    temporal_unbiased.cpp
+    temporal_bias.cpp)

@@ -66,6 +66,11 @@ pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float
     return light_uv.x >= kVisibleFrom;
 }
 
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface s, pdfsim_uint id, pdfsim_float2 uv, pdfsim_bool)
+{
+    return pdfsim_bridge_visible(s, id, uv);
+}
+
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2, PdfsimReservoir& reservoir)
 {
     reservoir = pdfsim_reservoir_empty();

@@ -51,6 +51,8 @@ struct Pixel
     toy::LinearTarget target;
     int m = 1;  // RIS candidates = the reservoir's confidence M
     PdfsimLobeState lobe;
+    float occ_lo = 2.0f, occ_hi = 2.0f;  // the light is occluded at x in [occ_lo, occ_hi) (none by default)
+    bool visible(float x) const { return !(x >= occ_lo && x < occ_hi); }
 };
 
 struct Scene
@@ -62,6 +64,9 @@ struct Scene
     std::vector<PdfsimReservoir> reservoirs;  // this trial's reservoir per pixel (lazily drawn)
     std::vector<long long> drawn_in;          // trial in which reservoirs[i] was drawn
     std::vector<int> visited;                 // pixels whose lobe state the stage loaded (pass 1)
+    bool visibility_reuse = false;            // reservoirs get W = 0 when their sample is occluded at their pixel
+    bool conservative_sees_all = false;       // pdfsim_bridge_visible_conservative answers "visible" everywhere
+    long long conservative_rays = 0;
 };
 Scene* g_scene = nullptr;
 
@@ -78,6 +83,8 @@ const PdfsimReservoir& reservoir_of(int i)
     {
         const Pixel& px = s.pixels[static_cast<std::size_t>(i)];
         s.reservoirs[static_cast<std::size_t>(i)] = toy::ris(px.target, px.m, toy::Source::uniform, s.rng);
+        PdfsimReservoir& r = s.reservoirs[static_cast<std::size_t>(i)];
+        if (s.visibility_reuse && !px.visible(r.light_uv.x)) r.W = 0.0f;  // what initial sampling does
         s.drawn_in[static_cast<std::size_t>(i)] = s.trial;
     }
     return s.reservoirs[static_cast<std::size_t>(i)];
@@ -112,6 +119,12 @@ pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface, pdfsim_uint, pdfs
 }
 
 pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2) { return true; }
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint, pdfsim_float2 light_uv, pdfsim_bool)
+{
+    ++g_scene->conservative_rays;
+    if (g_scene->conservative_sees_all) return true;
+    return g_scene->pixels[static_cast<std::size_t>(surface.index)].visible(light_uv.x);
+}
 
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PdfsimReservoir& reservoir)
 {
@@ -311,4 +324,168 @@ TEST_CASE("statistics: pdfsim_spatial_resampling pairwise MIS is unbiased, 1/M i
         }
         g_scene = nullptr;
     }
+}
+
+// The integral of f_c V_c: f_c over [lo, hi] without the occluded interval [occ_lo, occ_hi).
+double visible_integral(double lo, double hi, double occ_lo, double occ_hi)
+{
+    return toy::centre_integral(lo, std::min(hi, occ_lo)) + toy::centre_integral(std::max(lo, occ_hi), hi);
+}
+
+// Visibility reuse and the bias correction, on the same toy. Every pixel q now also has an
+// occluded interval of x (none, [0.1, 0.45), [0.6, 0.9) by q % 3; the centre [0.3, 0.5)), and its
+// reservoir gets W = 0 when its sample is occluded there (visibility reuse, as initial sampling
+// does). The integrand is f_c V_c, integral I_V (closed form, visible_integral). The bridge's
+// conservative test answers the exact visibility of the pixel it is asked about.
+// Hypotheses (N = kTrials, sigma = sqrt(s^2 / N)), estimate f_c(y) V_c(y) W (a final shadow ray):
+//  - bias correction RAY_TRACED, PAIRWISE, PAIRWISE_SOFT and INV_M (1/Z): |mean - I_V| <= 4 sigma;
+//    and the estimate without the final ray, f_c(y) W, has the same mean (the stage zeroes W of
+//    an occluded output sample): |mean - I_V| <= 4 sigma;
+//  - correction OFF, PAIRWISE: the weights count occluded neighbours: mean < I_V - 4 sigma (the
+//    test has the power to see the bias the correction removes);
+//  - rays: the stage's shadow_rays equals the bridge's count and is <= spatial_samples + 1;
+//  - a conservative test that answers "visible" everywhere (the weakest the contract allows)
+//    gives the uncorrected weights back: its bias is printed (the price of a coarse test).
+TEST_CASE("statistics: with visibility reuse, bias correction RAY_TRACED makes pdfsim_spatial_resampling unbiased",
+          "[statistics][bias]")
+{
+    using namespace spatial_scene;
+    const float lo = 0.0f, hi = 1.0f, c_occ_lo = 0.3f, c_occ_hi = 0.5f;
+    const double kIV = visible_integral(lo, hi, c_occ_lo, c_occ_hi);
+    const glm::ivec2 centre(3, 3);
+    Scene scene = make_scene(centre, lo, hi);
+    const float occ[3][2] = {{2.0f, 2.0f}, {0.1f, 0.45f}, {0.6f, 0.9f}};
+    for (std::size_t q = 0; q < scene.pixels.size(); ++q)
+    {
+        scene.pixels[q].occ_lo = occ[q % 3][0];
+        scene.pixels[q].occ_hi = occ[q % 3][1];
+    }
+    const int ci = centre.y * scene.width + centre.x;
+    scene.pixels[static_cast<std::size_t>(ci)].occ_lo = c_occ_lo;
+    scene.pixels[static_cast<std::size_t>(ci)].occ_hi = c_occ_hi;
+    scene.visibility_reuse = true;
+    g_scene = &scene;
+    const Pixel& cp = scene.pixels[static_cast<std::size_t>(ci)];
+    PdfsimBridgeSurface surf{ci};
+
+    struct Case
+    {
+        const char* name;
+        std::uint32_t normalization, correction;
+        bool sees_all;
+        int expect;  // 0: unbiased (4 sigma), -1: biased low (> 4 sigma), 2: printed only
+    };
+    const Case cases[] = {
+        {"PAIRWISE      ray traced", PDFSIM_NORMALIZATION_PAIRWISE, PDFSIM_BIAS_CORRECTION_RAY_TRACED, false, 0},
+        {"PAIRWISE_SOFT ray traced", PDFSIM_NORMALIZATION_PAIRWISE_SOFT, PDFSIM_BIAS_CORRECTION_RAY_TRACED, false, 0},
+        {"INV_M (1/Z)   ray traced", PDFSIM_NORMALIZATION_INV_M, PDFSIM_BIAS_CORRECTION_RAY_TRACED, false, 0},
+        {"PAIRWISE      off       ", PDFSIM_NORMALIZATION_PAIRWISE, PDFSIM_BIAS_CORRECTION_OFF, false, -1},
+        {"PAIRWISE_SOFT off       ", PDFSIM_NORMALIZATION_PAIRWISE_SOFT, PDFSIM_BIAS_CORRECTION_OFF, false, -1},
+        {"PAIRWISE_SOFT ray traced, conservative = always visible", PDFSIM_NORMALIZATION_PAIRWISE_SOFT,
+         PDFSIM_BIAS_CORRECTION_RAY_TRACED, true, 2},
+    };
+    std::uint32_t seed = 7000u;
+    for (const Case& c : cases)
+    {
+        PdfsimParams p = pdfsim_params_default();
+        p.heuristic = PDFSIM_HEURISTIC_SIMILARITY;
+        p.spatial_samples = 8u;
+        p.spatial_radius = 3.0f;
+        p.viewport_width = static_cast<std::uint32_t>(scene.width);
+        p.viewport_height = static_cast<std::uint32_t>(scene.height);
+        p.visibility_reuse = 1u;
+        p.normalization = c.normalization;
+        p.bias_correction = c.correction;
+        scene.conservative_sees_all = c.sees_all;
+        scene.rng.seed(seed++);
+        stats::Accumulator est, est_no_final_ray;
+        long long bad_rays = 0, rays = 0;
+        const std::uint32_t k = p.spatial_samples;
+        for (long long t = 0; t < kTrials; ++t)
+        {
+            scene.trial = t;
+            scene.visited.clear();
+            scene.conservative_rays = 0;
+            p.frame_index = static_cast<std::uint32_t>(t);
+            PdfsimReservoir canonical = reservoir_of(ci);
+            PdfsimSpatialResult res = pdfsim_spatial_resampling(canonical, surf, cp.lobe, glm::uvec2(centre), p);
+            const double e = toy::centre_estimate(res.reservoir);
+            const bool v = res.reservoir.light_id == 0u && cp.visible(res.reservoir.light_uv.x);
+            est.add(v ? e : 0.0);
+            est_no_final_ray.add(e);
+            rays += res.shadow_rays;
+            if (static_cast<long long>(res.shadow_rays) != scene.conservative_rays || res.shadow_rays > k + 1u ||
+                (c.correction == PDFSIM_BIAS_CORRECTION_OFF && res.shadow_rays != 0u))
+                ++bad_rays;
+        }
+        const double bias = est.mean - kIV;
+        std::printf("[statistics] spatial, visibility reuse, %s: mean %.5f, I_V %.5f, bias %+.5f (%+.2f %%) +- %.5f (z %+.2f); "
+                    "without final ray z %+.2f; %.2f rays per pixel\n",
+                    c.name, est.mean, kIV, bias, 100.0 * bias / kIV, est.sigma(), bias / est.sigma(),
+                    (est_no_final_ray.mean - kIV) / est_no_final_ray.sigma(), static_cast<double>(rays) / kTrials);
+        INFO(c.name);
+        CHECK(bad_rays == 0);
+        if (c.expect == 0)
+        {
+            CHECK(std::abs(bias) <= 4.0 * est.sigma());
+            CHECK(std::abs(est_no_final_ray.mean - kIV) <= 4.0 * est_no_final_ray.sigma());
+            CHECK(rays > 0);
+        }
+        else if (c.expect == -1)
+        {
+            CHECK(bias < -4.0 * est.sigma());
+        }
+    }
+    g_scene = nullptr;
+}
+
+// Lin gating: the connection length is that of the sample being weighted. The bridge's sample
+// vector is (x - 0.5, 0, 1), so with lin_min_distance = 1.02 the gate passes for
+// |x - 0.5| > 0.2027 and fails in the middle of [0, 1]. If the gate were decided by the
+// neighbour's own sample (as a confidence that depends on the merged sample), the pairwise
+// weights would no longer sum to 1 and the mean would move. H0 E[f_c(y) W] = I within 4 sigma,
+// PAIRWISE and PAIRWISE_SOFT, no visibility (every pixel rough enough, flat: only the gate acts).
+TEST_CASE("statistics: Lin's connection-length gate inside the pairwise weights keeps the spatial merge unbiased",
+          "[statistics][bias]")
+{
+    using namespace spatial_scene;
+    const glm::ivec2 centre(3, 3);
+    Scene scene = make_scene(centre, 0.0f, 1.0f);
+    g_scene = &scene;
+    const int ci = centre.y * scene.width + centre.x;
+    const Pixel& cp = scene.pixels[static_cast<std::size_t>(ci)];
+    PdfsimBridgeSurface surf{ci};
+    const double kI = toy::centre_integral(0.0, 1.0);
+    std::uint32_t seed = 7100u;
+    for (std::uint32_t mode : {PDFSIM_NORMALIZATION_PAIRWISE, PDFSIM_NORMALIZATION_PAIRWISE_SOFT})
+    {
+        PdfsimParams p = pdfsim_params_default();
+        p.heuristic = PDFSIM_HEURISTIC_LIN;
+        p.lin_min_distance = 1.02f;
+        p.spatial_samples = 8u;
+        p.spatial_radius = 3.0f;
+        p.viewport_width = static_cast<std::uint32_t>(scene.width);
+        p.viewport_height = static_cast<std::uint32_t>(scene.height);
+        p.normalization = mode;
+        scene.rng.seed(seed++);
+        stats::Accumulator est;
+        long long used = 0;
+        for (long long t = 0; t < kTrials; ++t)
+        {
+            scene.trial = t;
+            scene.visited.clear();
+            p.frame_index = static_cast<std::uint32_t>(t);
+            PdfsimSpatialResult res = pdfsim_spatial_resampling(reservoir_of(ci), surf, cp.lobe, glm::uvec2(centre), p);
+            est.add(toy::centre_estimate(res.reservoir));
+            used += res.neighbors_used;
+        }
+        const double bias = est.mean - kI;
+        std::printf("[statistics] spatial, Lin gate (lin_min_distance 1.02), %s: mean %.5f, I %.5f, bias %+.5f +- %.5f (z %+.2f); "
+                    "neighbours used %.2f\n",
+                    mode_name(mode), est.mean, kI, bias, est.sigma(), bias / est.sigma(), static_cast<double>(used) / kTrials);
+        INFO(mode_name(mode));
+        CHECK(used > kTrials);  // the gate is not the only thing left: neighbours are used
+        CHECK(std::abs(bias) <= 4.0 * est.sigma());
+    }
+    g_scene = nullptr;
 }

@@ -79,6 +79,7 @@ pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface, pdfsim_uint, pdfs
 }
 
 pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2) { return true; }
+pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2, pdfsim_bool) { return true; }
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2, PdfsimReservoir& reservoir)
 {
     reservoir = pdfsim_reservoir_empty();
@@ -99,7 +100,6 @@ pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2, PdfsimReservoir& reservoir, 
     lobe = pdfsim_lobe_state_reset();
     return false;
 }
-
 
 }  // namespace temporal_scene
 

@@ -11,6 +11,7 @@
     acc_f += info.linear_depth + pdf + pdfsim_bridge_target(s, id, uv, false);
     acc_f += pdfsim_bridge_sample_vector(s, id, uv, true).z;
     acc_u += pdfsim_bridge_visible(s, id, uv) ? 4u : 0u;
+    acc_u += pdfsim_bridge_visible_conservative(s, id, uv, T_U(20) != 0u) ? 32u : 0u;
     PdfsimReservoir r = pdfsim_reservoir_empty();
     PdfsimLobeState l = pdfsim_lobe_state_reset();
     acc_u += pdfsim_bridge_load_reservoir(px, r) ? 8u : 0u;

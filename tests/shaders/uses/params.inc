@@ -15,6 +15,7 @@
     acc_u += PDFSIM_NORMALIZATION_PAIRWISE + PDFSIM_NORMALIZATION_PAIRWISE_SOFT + PDFSIM_ACCEPTANCE_SOFT;
     acc_u += PDFSIM_ACCEPTANCE_HARD + PDFSIM_HYBRID_COUNT_LOBE + PDFSIM_HYBRID_COUNT_RESERVOIR;
     acc_u += PDFSIM_ESTIMATOR_SAMPLE_SHARED + PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
+    acc_u += PDFSIM_BIAS_CORRECTION_OFF + PDFSIM_BIAS_CORRECTION_RAY_TRACED + (pdfsim_bias_correction_active(p) ? 1u : 0u);
     acc_u += PDFSIM_MAX_INITIAL_CANDIDATES + PDFSIM_MAX_SPATIAL_SAMPLES + PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS;
     acc_f += p.temporal_normal_threshold + p.temporal_depth_threshold;
     acc_f += p.normal_threshold + p.depth_threshold + p.roughness_threshold + p.albedo_threshold;

@@ -12,6 +12,7 @@
     PdfsimLobeState l = pdfsim_lobe_state_reset();
     PdfsimSpatialResult sr = pdfsim_spatial_resampling(c, s, l, px, p);
     pdfsim_int2 off = pdfsim_spatial_offset(T_U(32), T_U(33), T_F(63), T_F(64));
-    acc_u += sr.reservoir.light_id + sr.neighbors_used + pdfsim_uint(off.x + off.y);
+    acc_u += sr.reservoir.light_id + sr.neighbors_used + sr.shadow_rays + pdfsim_uint(off.x + off.y);
+    acc_f += pdfsim_spatial_lin_gate(s, c.light_id, c.light_uv, p);
     acc_f += sr.reservoir.W + sr.acceptance_sum + pdfsim_effective_confidence(T_F(65), T_F(66), T_U(34));
 }
