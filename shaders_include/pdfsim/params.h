@@ -114,7 +114,6 @@ struct PdfsimParams
     pdfsim_uint reserved3;
 };
 
-
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
 struct PdfsimPackedReservoir
 {
