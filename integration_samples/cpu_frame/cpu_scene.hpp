@@ -436,9 +436,6 @@ inline Scene moved_camera(const Scene& s, glm::dvec3 offset)
 
 // The G-buffer of `s`; with `previous` (the previous frame's camera over the same static
 // geometry) also the motion vectors, by projecting each hit point into that camera.
-
-// The G-buffer of `s`; with `previous` (the previous frame's camera over the same static
-// geometry) also the motion vectors, by projecting each hit point into that camera.
 inline GBuffer build_gbuffer(const Scene& s, const Scene* previous = nullptr)
 {
     GBuffer g;
@@ -497,6 +494,11 @@ struct Reference
     std::vector<std::uint8_t> all_mask;      // valid pixels
     std::vector<std::uint8_t> contact_mask;  // floor pixels in the sphere's shadow near the contact
     std::size_t all_count = 0, contact_count = 0;
+    // Per pixel and light (index pixel * lights + light): luminance of that light's contribution
+    // with and without visibility, so tests can tell which pixels each light reaches (the ratio is
+    // the light's visible fraction there).
+    std::size_t lights = 0;
+    std::vector<double> light_lit, light_unshadowed;
 };
 
 // Contact-shadow mask: floor pixels within scene.contact_radius of the contact point whose
@@ -512,6 +514,9 @@ inline Reference compute_reference(const Scene& s, const GBuffer& g, int quadrat
     r.unshadowed.assign(n, glm::dvec3(0.0));
     r.all_mask.assign(n, 0);
     r.contact_mask.assign(n, 0);
+    r.lights = s.lights_d.size();
+    r.light_lit.assign(n * r.lights, 0.0);
+    r.light_unshadowed.assign(n * r.lights, 0.0);
     for (std::size_t i = 0; i < n; ++i)
     {
         if (!g.valid[i]) continue;
@@ -526,18 +531,24 @@ inline Reference compute_reference(const Scene& s, const GBuffer& g, int quadrat
         const glm::dvec3 nrm = g.normal_d[i];
         const glm::dvec3 p_off = p + nrm * kShadowOffset;
         glm::dvec3 lit(0.0), unlit(0.0);
-        for (const QuadLightT<double>& l : s.lights_d)
+        for (std::size_t li = 0; li < s.lights_d.size(); ++li)
         {
+            const QuadLightT<double>& l = s.lights_d[li];
             const double w = l.area / double(quadrature * quadrature);
+            glm::dvec3 lit_l(0.0), unlit_l(0.0);
             for (int a = 0; a < quadrature; ++a)
                 for (int b = 0; b < quadrature; ++b)
                 {
                     glm::dvec3 q = light_point(l, (a + 0.5) / quadrature, (b + 0.5) / quadrature);
                     glm::dvec3 c = unshadowed_contribution(m.albedo, m.specular, m.exponent, p, nrm, wo, l, q) * w;
                     if (c.x == 0.0 && c.y == 0.0 && c.z == 0.0) continue;
-                    unlit += c;
-                    if (!segment_occluded(s.geo_d, p_off, q)) lit += c;
+                    unlit_l += c;
+                    if (!segment_occluded(s.geo_d, p_off, q)) lit_l += c;
                 }
+            lit += lit_l;
+            unlit += unlit_l;
+            r.light_lit[i * r.lights + li] = luminance_d(lit_l);
+            r.light_unshadowed[i * r.lights + li] = luminance_d(unlit_l);
         }
         r.radiance[i] = lit;
         r.unshadowed[i] = unlit;
@@ -597,7 +608,6 @@ inline pdfsim_bool pdfsim_bridge_load_surface(pdfsim_int2 pixel, pdfsim_bool pre
     surface = (previous_frame && st.previous_gbuffer ? st.previous_gbuffer : st.gbuffer)->surfaces[i];
     return true;
 }
-
 
 inline PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface surface)
 {
@@ -671,7 +681,7 @@ inline pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface surface, pdfsim_uin
     return trace_visible(surface, light_id, light_uv);
 }
 
-// The conservative test of the bias correction: here the exact one (analytic, static geometry: the
+// The conservative test of the bias correction: here the exact one (analytic, static scene: the
 // previous frame's geometry is this frame's).
 inline pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfsim_uint light_id, pdfsim_float2 light_uv,
                                                       pdfsim_bool previous_frame)
@@ -720,7 +730,6 @@ inline pdfsim_bool pdfsim_bridge_load_history(pdfsim_int2 pixel, PdfsimReservoir
     lobe = (*st.history_lobes)[i];
     return true;
 }
-
 
 }  // namespace pdfsim_cpu_scene
 
@@ -854,6 +863,9 @@ struct RunResult
     std::vector<std::vector<pdfsim_int2>> previous_pixel;
     std::vector<GBuffer> frame_gbuffers;  // with camera motion: each frame's G-buffer (motion vectors included)
     double previous_surface_loads_per_pixel = 0.0;  // previous-frame surfaces the temporal pass loaded, per pixel per frame
+    // The lobe states the last frame's temporal pass wrote (as stored), per pixel: what its spatial
+    // pass compared unless cfg.spatial_uses_previous_lobes.
+    std::vector<PdfsimLobeState> final_lobes;
 };
 
 inline bool reservoir_finite(const PdfsimReservoir& r)
@@ -872,7 +884,6 @@ inline bool lobe_finite(const PdfsimLobeState& l)
 //   pass 1: pdfsim_initial_sampling -> pdfsim_temporal_resampling, which reprojects through the
 //           bridge (motion vectors, the previous G-buffer, the last frame's final reservoirs and
 //           lobe states); outputs stored packed;
-
 //   pass 2: pdfsim_spatial_resampling (neighbours read pass 1's packed outputs through the
 //           bridge) -> shading (1 rpp and/or 2 rpp); the final reservoir is stored packed as the
 //           next frame's history.
@@ -935,7 +946,6 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
         std::vector<std::uint8_t> dis_mask(n, 0);
         std::vector<pdfsim_int2> prev_px(n, pdfsim_int2(-1, -1));
         PdfsimParams p = cfg.params;
-
         p.frame_index = cfg.seed * 65536u + f;
         p.viewport_width = pdfsim_uint(w);
         p.viewport_height = pdfsim_uint(h);
@@ -1074,11 +1084,12 @@ inline RunResult run_frames(const Scene& scene, const GBuffer& static_gbuffer, c
         sharp += double(pdfsim_lobe_state_to_vmf(lobe_history[i]).sharpness);
     }
     res.mean_lobe_sharpness = valid ? sharp / double(valid) : 0.0;
+    res.final_lobes = lobe_history;
     const double pf = valid_pixel_frames ? 1.0 / double(valid_pixel_frames) : 0.0;
     res.stage_rays_per_pixel = double(st.shadow_rays) * pf;
     res.final_rays_per_pixel = double(final_rays) * pf;
-    res.correction_rays_per_pixel = double(st.correction_rays) * pf;
     res.previous_surface_loads_per_pixel = double(st.previous_surface_loads) * pf;
+    res.correction_rays_per_pixel = double(st.correction_rays) * pf;
     res.neighbors_used = used_sum * pf;
     res.acceptance_mean = visited ? accept_sum / double(visited) : 0.0;
     st = saved;

@@ -30,6 +30,6 @@
     PdfsimTemporalResult tm = pdfsim_temporal_merge(cur, s, th, ti, px, p);
     acc_f += tm.reservoir.W + tm.lobe.count;
     PdfsimTemporalResult tr = pdfsim_temporal_resampling(cur, s, ti, px, p);
-    acc_u += tr.reservoir.light_id + (tr.disoccluded ? 1u : 0u) + pdfsim_uint(tr.previous_pixel.y);
+    acc_u += tr.reservoir.light_id + (tr.disoccluded ? 1u : 0u) + pdfsim_uint(tr.previous_pixel.y) + tr.shadow_rays;
     acc_f += tr.reservoir.W + tr.lobe.mean.x + tr.lobe.count;
 }
