@@ -88,6 +88,11 @@ enum class EstimatorSample : pdfsim_uint
     shared = PDFSIM_ESTIMATOR_SAMPLE_SHARED,
     independent = PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT,
 };
+enum class BiasCorrection : pdfsim_uint
+{
+    off = PDFSIM_BIAS_CORRECTION_OFF,
+    ray_traced = PDFSIM_BIAS_CORRECTION_RAY_TRACED,
+};
 template <class E>
 constexpr pdfsim_uint to_param(E e)
 {

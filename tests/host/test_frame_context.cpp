@@ -254,6 +254,7 @@ TEST_CASE("host.frame_context: one parameter block per pass", "[host]")
     PdfsimParams spatial = pdfsim_params_default();
     spatial.heuristic = to_param(Heuristic::similarity);
     spatial.normalization = to_param(Normalization::pairwise_soft);
+    spatial.bias_correction = to_param(BiasCorrection::ray_traced);
     FrameContext ctx(16, 16);
     ctx.set_params(Pass::temporal, temporal);
     ctx.set_params(Pass::spatial, spatial);
@@ -262,6 +263,8 @@ TEST_CASE("host.frame_context: one parameter block per pass", "[host]")
     CHECK(ctx.params(Pass::spatial).normal_threshold == 0.5f);
     CHECK(ctx.params(Pass::spatial).heuristic == PDFSIM_HEURISTIC_SIMILARITY);
     CHECK(ctx.params(Pass::spatial).normalization == PDFSIM_NORMALIZATION_PAIRWISE_SOFT);
+    CHECK(ctx.params(Pass::spatial).bias_correction == PDFSIM_BIAS_CORRECTION_RAY_TRACED);
+    CHECK(ctx.params(Pass::temporal).bias_correction == PDFSIM_BIAS_CORRECTION_OFF);
     ctx.set_params(temporal);
     CHECK(ctx.params(Pass::spatial).normal_threshold == 0.9f);
 }
