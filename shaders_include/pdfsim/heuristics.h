@@ -143,7 +143,10 @@ PDFSIM_FUNC pdfsim_float pdfsim_comparison_acceptance(PdfsimVmf a, PdfsimVmf b, 
     pdfsim_float log_s = 0.5f * log((pdfsim_vmf_a_trusted(2.0f * ka) / akd) * (pdfsim_vmf_a_trusted(2.0f * kb) / akd)) + expo;
     // Identical lobes give exactly 1, as in pdfsim_vmf_similarity; S <= 1 always.
     log_s = (expo == 0.0f && ka == kb) ? 0.0f : min(log_s, 0.0f);
-    pdfsim_float w = pdfsim_clamp_finite(exp(beta * log_s), 0.0f, 1.0f);
+    // Weights below e^-80 (1.8e-35) are 0: exp would give a denormal there, which GPUs flush to
+    // zero and C++ keeps, and a neighbour counted by one build and not by the other splits them.
+    pdfsim_float x = beta * log_s;
+    pdfsim_float w = x > PDFSIM_MIN_LOG_ACCEPTANCE ? pdfsim_clamp_finite(exp(x), 0.0f, 1.0f) : 0.0f;
     if (hard) return w > pdfsim_finite_or(p.hard_threshold, 0.5f) ? 1.0f : 0.0f;
     return w;
 }
@@ -163,7 +166,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_accept_hybrid(pdfsim_float previous, pdfsim_floa
 {
     pdfsim_float a = pdfsim_clamp_finite(previous, 0.0f, 1.0f);
     pdfsim_float b = pdfsim_clamp_finite(similarity, 0.0f, 1.0f);
-    return pdfsim_clamp_finite(pdfsim_lerp(a, b, pdfsim_clamp_finite(c, 0.0f, 1.0f)), 0.0f, 1.0f);
+    pdfsim_float w = pdfsim_clamp_finite(pdfsim_lerp(a, b, pdfsim_clamp_finite(c, 0.0f, 1.0f)), 0.0f, 1.0f);
+    return w >= PDFSIM_FLT_MIN_NORMAL ? w : 0.0f;  // no denormal weights (GPUs flush them to zero)
 }
 
 // Everything the dispatcher needs about one side of a comparison.

@@ -14,6 +14,12 @@ PDFSIM_CONST pdfsim_float PDFSIM_INV_TWO_PI = 0.159154943091895f;
 PDFSIM_CONST pdfsim_float PDFSIM_INV_FOUR_PI = 0.0795774715459477f;
 // Largest finite float32.
 PDFSIM_CONST pdfsim_float PDFSIM_FLT_MAX = 3.40282347e38f;
+// Smallest normal float32 (2^-126). GPUs may flush smaller (denormal) results to zero while C++
+// keeps them, so weights that decide whether a neighbour counts are cut below it.
+PDFSIM_CONST pdfsim_float PDFSIM_FLT_MIN_NORMAL = 1.17549435e-38f;
+// Acceptance weights exp(x) with x <= this (e^-80 = 1.8e-35, well above the denormal range and
+// above the error of GPU exp there) are 0, for the same reason.
+PDFSIM_CONST pdfsim_float PDFSIM_MIN_LOG_ACCEPTANCE = -80.0f;
 
 // True when x is neither NaN nor +-Inf (bit test: exact on every compiler). Works on CPU or GPU.
 PDFSIM_FUNC pdfsim_bool pdfsim_is_finite(pdfsim_float x)

@@ -122,18 +122,26 @@ PDFSIM_FUNC pdfsim_uint pdfsim_pack_oct(pdfsim_float3 v, pdfsim_uint bits)
     pdfsim_float3 n = pdfsim_safe_normalize(v, pdfsim_float3(0.0f, 0.0f, 1.0f));
     pdfsim_float2 e = pdfsim_oct_encode(n);
     pdfsim_float h = pdfsim_float((1u << (bits - 1u)) - 1u);
-    pdfsim_float fx = floor(pdfsim_clamp_finite(e.x + 1.0f, 0.0f, 2.0f) * h);
-    pdfsim_float fy = floor(pdfsim_clamp_finite(e.y + 1.0f, 0.0f, 2.0f) * h);
+    pdfsim_float sx = pdfsim_clamp_finite(e.x + 1.0f, 0.0f, 2.0f) * h;
+    pdfsim_float sy = pdfsim_clamp_finite(e.y + 1.0f, 0.0f, 2.0f) * h;
+    pdfsim_float fx = floor(sx);
+    pdfsim_float fy = floor(sy);
+    // The first candidate is the plain rounding of the coordinates, so the result is never worse.
+    pdfsim_uint rx = (sx - fx) >= 0.5f ? 1u : 0u;
+    pdfsim_uint ry = (sy - fy) >= 0.5f ? 1u : 0u;
     pdfsim_uint best = 0u;
     pdfsim_float best_err = 8.0f;
     for (pdfsim_uint i = 0u; i < 4u; ++i)
     {
-        pdfsim_float qx = min(fx + pdfsim_float(i & 1u), 2.0f * h);
-        pdfsim_float qy = min(fy + pdfsim_float(i >> 1u), 2.0f * h);
+        pdfsim_float qx = min(fx + pdfsim_float((i & 1u) ^ rx), 2.0f * h);
+        pdfsim_float qy = min(fy + pdfsim_float((i >> 1u) ^ ry), 2.0f * h);
         pdfsim_float3 d = pdfsim_oct_decode(pdfsim_float2(qx / h - 1.0f, qy / h - 1.0f));
         pdfsim_float3 diff = d - n;
         pdfsim_float err = dot(diff, diff);
-        if (err < best_err)
+        // A candidate replaces the best only when it is clearly closer (by 1/32 of the squared
+        // error): symmetric inputs tie exactly between candidates, and the rounding of err (about
+        // 1 % relative at 16 bits) would otherwise let C++ and each GPU compiler pick differently.
+        if (err < best_err * 0.96875f)
         {
             best_err = err;
             best = pdfsim_uint(qx) | (pdfsim_uint(qy) << bits);

@@ -38,7 +38,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_effective_confidence(pdfsim_float a, pdfsim_floa
     pdfsim_float aa = pdfsim_clamp_finite(a, 0.0f, 1.0f);
     pdfsim_float mm = pdfsim_sanitize_weight(m);
     if (normalization == PDFSIM_NORMALIZATION_PAIRWISE) return aa >= PDFSIM_PAIRWISE_KEEP_THRESHOLD ? mm : 0.0f;
-    return aa * mm;
+    pdfsim_float e = aa * mm;
+    return e >= PDFSIM_FLT_MIN_NORMAL ? e : 0.0f;  // a denormal product would be 0 on GPUs only
 }
 
 struct PdfsimSpatialResult

@@ -231,8 +231,9 @@ PDFSIM_FUNC pdfsim_float pdfsim_vmf_acceptance(pdfsim_float s, pdfsim_float beta
 {
     s = pdfsim_clamp_finite(s, 0.0f, 1.0f);
     pdfsim_float b = (pdfsim_is_finite(beta) && beta > 0.0f) ? beta : 1.0f;
-    pdfsim_float w = s > 0.0f ? exp(b * log(s)) : 0.0f;
-    w = pdfsim_clamp_finite(w, 0.0f, 1.0f);
+    pdfsim_float x = s > 0.0f ? b * log(s) : PDFSIM_MIN_LOG_ACCEPTANCE;
+    // Below e^-80 the weight is 0: a denormal result would be flushed on GPUs and kept in C++.
+    pdfsim_float w = x > PDFSIM_MIN_LOG_ACCEPTANCE ? pdfsim_clamp_finite(exp(x), 0.0f, 1.0f) : 0.0f;
     if (hard_mode) return w > pdfsim_finite_or(threshold, 0.5f) ? 1.0f : 0.0f;
     return w;
 }

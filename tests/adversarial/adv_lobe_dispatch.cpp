@@ -298,8 +298,10 @@ TEST_CASE("adversarial: pdfsim_comparison_acceptance", "[adversarial][heuristics
             const double b_eff = effective_beta(p.vmf_beta);
             const double soft_log = b_eff * log_s;
             const double bound = b_eff * kLogTol * (std::fabs(log_s) + 1.0) + 1e-6;
-            const bool above = std::exp(soft_log) > thr;
+            // Weights at or below e^PDFSIM_MIN_LOG_ACCEPTANCE are 0 (no denormals, same on every GPU).
+            const bool above = soft_log > double(PDFSIM_MIN_LOG_ACCEPTANCE) && std::exp(soft_log) > thr;
             const bool near = bound >= 30.0 || (thr > 0.0 && std::fabs(soft_log - std::log(thr)) <= bound) ||
+                              std::fabs(soft_log - double(PDFSIM_MIN_LOG_ACCEPTANCE)) <= bound ||
                               (thr <= 0.0 && soft_log <= std::log(1e-30));
             if (!near) ADV_EXPECT(f, w == (above ? 1.0f : 0.0f), adv::fmt(" double soft log %.9g, threshold %.9g", soft_log, thr) + in());
         }

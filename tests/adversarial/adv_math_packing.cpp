@@ -368,14 +368,17 @@ TEST_CASE("adversarial: packing.h octahedral maps", "[adversarial][packing]")
         ADV_EXPECT(f_p, std::uint64_t(p) < lim, "v=" + hx(v) + adv::fmt(" bits=%u got=0x%08x", bits, p));
         pdfsim_float3 w = pdfsim_unpack_oct(p, bits);
         ADV_EXPECT(f_p, adv::is_unit(w), "v=" + hx(v) + adv::fmt(" bits=%u p=0x%08x", bits, p) + " unpacked=" + hx(w));
-        // "Precise" encoding: never worse than plain rounding of q = (e + 1) h, h = 2^(bits-1) - 1
-        // (the grid documented in packing.h), both decoded by pdfsim_unpack_oct.
+        // "Precise" encoding: never clearly worse than plain rounding of q = (e + 1) h, h = 2^(bits-1) - 1
+        // (the grid documented in packing.h), both decoded by pdfsim_unpack_oct. packing.h keeps a
+        // candidate only when it beats the rounded one by 1/32 of the squared chord (so near-ties pick
+        // the same code on every compiler), and its float rounding can differ from this double one at
+        // a half step: allowed 1/0.96875 plus 3 % for the float rounding of the errors.
         double h = double((1u << (bits - 1u)) - 1u);
         std::uint32_t rx = std::uint32_t(std::floor(double(pdfsim_clamp_finite(e.x + 1.0f, 0.0f, 2.0f)) * h + 0.5));
         std::uint32_t ry = std::uint32_t(std::floor(double(pdfsim_clamp_finite(e.y + 1.0f, 0.0f, 2.0f)) * h + 0.5));
         float err_round = chord2(pdfsim_unpack_oct(rx | (ry << bits), bits), n);
         float err_pack = chord2(w, n);
-        ADV_EXPECT(f_p, err_pack <= err_round, "v=" + hx(v) + adv::fmt(" bits=%u err_pack=%.9g err_round=%.9g", bits, err_pack, err_round));
+        ADV_EXPECT(f_p, err_pack <= err_round * 1.065f + 1e-30f, "v=" + hx(v) + adv::fmt(" bits=%u err_pack=%.9g err_round=%.9g", bits, err_pack, err_round));
         if (bits == 16u) worst16 = std::max(worst16, double(err_pack));
         // The coordinate axes survive the round trip exactly (packing.h).
         if ((v.x == 0.0f) + (v.y == 0.0f) + (v.z == 0.0f) == 2 && adv::fin3(v) && !adv::is_zero3(v))

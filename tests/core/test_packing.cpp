@@ -363,7 +363,10 @@ TEST_CASE("core.packing: octahedral 2 x 16 bits angular error on 10^6 random uni
         oct_encode_d(v, ex, ey);
         double qx = std::floor((ex + 1.0) * 32767.0 + 0.5), qy = std::floor((ey + 1.0) * 32767.0 + 0.5);
         double err_round = coretest::angle_between(oct_decode_d(qx / 32767.0 - 1.0, qy / 32767.0 - 1.0), v);
-        if (err_best > err_round + 3e-7) ++best_worse_than_round;
+        // packing.h switches from the rounded candidate only when another is closer by 1/32 of the
+        // squared chord (cross-compiler determinism at ties), and its float rounding may pick the other
+        // neighbour at a half step: allowed sqrt(1/0.96875) = 1.016 in angle, plus float noise.
+        if (err_best > err_round * 1.032 + 3e-7) ++best_worse_than_round;
         if (err_best > max_best)
         {
             max_best = err_best;

@@ -241,7 +241,7 @@ TEST_CASE("vmf: with alpha 100 and beta 10 two delta lobes fall to acceptance 1/
 
 TEST_CASE("vmf: pdfsim_vmf_acceptance soft and hard modes", "[vmf][smooth]")
 {
-    // Reference: std::pow(s, beta) in double. Soft bound: |err| <= 1e-5 rel + 1e-37 (exp of
+    // Reference: std::pow(s, beta) in double. Soft bound: |err| <= 1e-5 rel + 1.9e-35 (weights below e^-80 are 0; exp of
     // beta log s with |beta log s| <= 87 in the normal range: 87 * 6e-8 = 5e-6).
     Worst soft;
     const float betas[] = {0.1f, 0.5f, 1.0f, 3.0f, 10.0f, 30.0f, 100.0f};
@@ -254,7 +254,7 @@ TEST_CASE("vmf: pdfsim_vmf_acceptance soft and hard modes", "[vmf][smooth]")
             float got = pdfsim_vmf_acceptance(s, b, false, 0.5f);
             REQUIRE(got >= 0.0f);
             REQUIRE(got <= 1.0f);
-            soft.add(vmf_ref::err_ratio(got, ref, 1e-5, 1e-37), "s=%g beta=%g", s, b);
+            soft.add(vmf_ref::err_ratio(got, ref, 1e-5, 1.9e-35), "s=%g beta=%g", s, b);
             // Hard mode: 1 when S^beta > threshold, else 0 (skip |S^beta - threshold| < 1e-5,
             // where float rounding may decide either way).
             for (float thr : {0.1f, 0.5f, 0.9f})
