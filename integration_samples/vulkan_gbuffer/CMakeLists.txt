@@ -21,6 +21,11 @@ set(_vgb_hlsl_compilers GLSLANG)
 if("DXC" IN_LIST PDFSIM_HLSL_COMPILERS)
     list(APPEND _vgb_hlsl_compilers DXC)
 endif()
+# Slang builds and validates the same HLSL (HLSL and Slang mode), as engines using Slang would;
+# the sample does not load those binaries.
+if("SLANG" IN_LIST PDFSIM_HLSL_COMPILERS)
+    list(APPEND _vgb_hlsl_compilers SLANG)
+endif()
 set(VGB_HAVE_DXC OFF)
 if("DXC" IN_LIST _vgb_hlsl_compilers)
     set(VGB_HAVE_DXC ON)
