@@ -10,6 +10,7 @@
 // The library is dlopen'ed from PDFSIM_DXC_LIBRARY (environment) or else from the path compiled
 // in (PDFSIM_DXC_DEFAULT_LIBRARY). Exit status: 0 compiled, 1 compile error, 2 usage or setup.
 // Test tooling only: the SDK itself needs no DXC.
+#include "depfile.hpp"
 #include <dlfcn.h>
 #include <limits.h>
 #include <stdlib.h>
@@ -62,26 +63,6 @@ std::string narrow(const wchar_t* w)
     return s;
 }
 
-std::string absolute(const std::string& path)
-{
-    char buf[PATH_MAX];
-    return realpath(path.c_str(), buf) ? std::string(buf) : path;
-}
-
-// Make's escaping for a depfile path: spaces, '#' and '$'.
-std::string make_escape(const std::string& path)
-{
-    std::string out;
-    for (char c : path)
-    {
-        if (c == ' ' || c == '#')
-            out += '\\';
-        if (c == '$')
-            out += '$';
-        out += c;
-    }
-    return out;
-}
 
 // Wraps DXC's default include handler and records every file it opened.
 struct RecordingIncludeHandler final : IDxcIncludeHandler
@@ -94,7 +75,7 @@ struct RecordingIncludeHandler final : IDxcIncludeHandler
     {
         HRESULT hr = inner->LoadSource(name, out);
         if (SUCCEEDED(hr) && *out)
-            files.insert(absolute(narrow(name)));
+            files.insert(pdfsim_tools::absolute_path(narrow(name)));
         return hr;
     }
     HRESULT STDMETHODCALLTYPE QueryInterface(REFIID iid, void** out) override
@@ -290,12 +271,7 @@ int main(int argc, char** argv)
 
         if (status == 0 && !depfile.empty())
         {
-            std::ofstream d(depfile, std::ios::trunc);
-            d << make_escape(output) << ":";
-            for (const std::string& f : includes.files)
-                d << " \\\n  " << make_escape(f);
-            d << "\n";
-            if (!d)
+            if (!pdfsim_tools::write_depfile(depfile, output, std::vector<std::string>(includes.files.begin(), includes.files.end())))
             {
                 std::fprintf(stderr, "pdfsim_dxc: cannot write %s\n", depfile.c_str());
                 status = 2;

@@ -13,6 +13,7 @@
 // The library is dlopen'ed from PDFSIM_SLANG_LIBRARY (environment) or else from the path compiled
 // in (PDFSIM_SLANG_DEFAULT_LIBRARY). Exit status: 0 success, 1 compile error, 2 usage or setup.
 // Test tooling only: the SDK itself needs no Slang.
+#include "depfile.hpp"
 #include <dlfcn.h>
 #include <limits.h>
 #include <stdlib.h>
@@ -35,20 +36,6 @@ namespace {
 
 const char* const k_install_hint =
     "run scripts/install-deps.sh (it fetches Slang's pinned wheel) or set PDFSIM_SLANG_LIBRARY";
-
-std::string make_escape(const std::string& path)
-{
-    std::string out;
-    for (char c : path)
-    {
-        if (c == ' ' || c == '#')
-            out += '\\';
-        if (c == '$')
-            out += '$';
-        out += c;
-    }
-    return out;
-}
 
 // Rewrites the language operand of every OpSource (opcode 3) from 11 (Slang) to 0 (Unknown).
 int opsource_unknown(const char* in_path, const char* out_path)
@@ -190,16 +177,10 @@ int main(int argc, char** argv)
 
     if (status == 0 && !depfile.empty())
     {
-        std::ofstream d(depfile, std::ios::trunc);
-        d << make_escape(output) << ":";
+        std::vector<std::string> files;
         for (int i = 0; i < request->getDependencyFileCount(); ++i)
-        {
-            const char* path = request->getDependencyFilePath(i);
-            char buf[PATH_MAX];
-            d << " \\\n  " << make_escape(realpath(path, buf) ? buf : path);
-        }
-        d << "\n";
-        if (!d)
+            files.push_back(pdfsim_tools::absolute_path(request->getDependencyFilePath(i)));
+        if (!pdfsim_tools::write_depfile(depfile, output, files))
         {
             std::fprintf(stderr, "pdfsim_slangc: cannot write %s\n", depfile.c_str());
             status = 2;
