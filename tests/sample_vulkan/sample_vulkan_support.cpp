@@ -7,6 +7,9 @@
 #include <fstream>
 #include <stdexcept>
 #include <sys/wait.h>
+#include <unistd.h>
+#include <csignal>
+#include <cerrno>
 
 namespace vgb_test {
 
@@ -25,8 +28,23 @@ RunResult run_sample(const std::string& args, const std::string& cwd) {
     return r;
 }
 
+// Each test process writes under its own folder (runs/<pid>/<name>): ctest runs the cases of one
+// executable as parallel processes, and two cases that used the same name removed each other's
+// images while they were being read (a CI failure: read_image threw in the behaviour test).
+// Folders of processes that have ended are removed the first time a process asks for one.
 std::string fresh_dir(const std::string& name) {
-    std::filesystem::path d = std::filesystem::path(VGB_TEST_OUT) / name;
+    static const bool swept = [] {
+        std::error_code ec;
+        for (const auto& e : std::filesystem::directory_iterator(VGB_TEST_OUT, ec)) {
+            const std::string n = e.path().filename().string();
+            if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos) continue;
+            const long pid = std::strtol(n.c_str(), nullptr, 10);
+            if (pid != long(::getpid()) && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove_all(e.path(), ec);
+        }
+        return true;
+    }();
+    (void)swept;
+    std::filesystem::path d = std::filesystem::path(VGB_TEST_OUT) / std::to_string(::getpid()) / name;
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d.string();
