@@ -64,6 +64,9 @@ add_executable(pdfsim_vulkan_gbuffer
     vk_context.cpp
     renderer.cpp
     outputs.cpp
+    params_record.cpp
+    reference_cache.cpp
+    trace_metrics.cpp
     run.cpp)
 target_include_directories(pdfsim_vulkan_gbuffer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${_vgb_shader_dir}")
 target_link_libraries(pdfsim_vulkan_gbuffer PRIVATE

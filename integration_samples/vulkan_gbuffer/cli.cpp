@@ -35,6 +35,20 @@ const char* usage_text() {
            "  --validate            Khronos validation + synchronization validation\n"
            "  --device D            physical device index or name substring\n"
            "  --export DIR          write the scene (PLY + JSON) as the sample sees it at the last frame\n"
+           "Variant knobs (each sets one PdfsimParams field; default: pdfsim_params_default(), pdfsim/params.h):\n"
+           "  --hybrid-count C      lobe|reservoir: the count driving the hybrid blend; default lobe\n"
+           "  --n0 F                hybrid_count_scale N0 (frames or candidates), > 0 and <= 1e6; default 20\n"
+           "  --moving-light-lambda F  moving-light count reduction, 0..1e9 (0: off); default 1000\n"
+           "  --estimator-cap F     estimator history cap in frames, 1..30.75; default 20\n"
+           "  --history-cap F       temporal M cap in units of the current M, > 0 and <= 1e6; default 20\n"
+           "  --alpha F             vmf_alpha, smoothing-lobe sharpness 0..1e6 (0: off); default 100\n"
+           "  --beta F              vmf_beta, similarity exponent 0..1e6; default 30\n"
+           "  --acceptance A        soft|hard; default soft\n"
+           "  --estimator-sample S  shared|independent; default shared\n"
+           "Error trace (README: \"Error trace\"):\n"
+           "  --trace-reference N   after every frame, a reference of N samples per pixel (1..1048576) at that\n"
+           "                        frame's primary hits and the frame's errors in record.json \"trace\"\n"
+           "  --reference-cache DIR read / write the trace's references in DIR (shared by parallel runs)\n"
            "  --help                this text\n"
            "Exit status: 0 success, 2 bad command line or scene file, 1 runtime failure.\n";
 }
@@ -64,6 +78,16 @@ std::string one_of(const std::string& opt, const char* s, const std::set<std::st
     std::string list;
     for (const std::string& a : allowed) list += (list.empty() ? "" : "|") + a;
     throw UsageError(opt + ": unknown value '" + std::string(s) + "' (allowed: " + list + ")");
+}
+
+// A number v with 0 < v <= hi ("> 0" options: 0 itself would be a silent "off" or a division by 0).
+float parse_positive(const std::string& opt, const char* s, float hi) {
+    errno = 0;
+    char* end = nullptr;
+    float v = std::strtof(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !std::isfinite(v) || !(v > 0.0f) || v > hi)
+        throw UsageError(opt + ": '" + s + "' is not a number > 0 and <= " + std::to_string(hi));
+    return v;
 }
 
 }  // namespace
@@ -107,9 +131,26 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--validate") o.validate = true;
         else if (a == "--device") o.device = value();
         else if (a == "--export") o.export_dir = value();
+        else if (a == "--hybrid-count") o.hybrid_count = one_of(a, value(), {"lobe", "reservoir"});
+        else if (a == "--n0") o.n0 = parse_positive(a, value(), 1.0e6f);
+        else if (a == "--moving-light-lambda") o.moving_light_lambda = parse_float(a, value(), 0.0f, 1.0e9f);
+        else if (a == "--estimator-cap") o.estimator_cap = parse_float(a, value(), 1.0f, 30.75f);
+        else if (a == "--history-cap") o.history_cap = parse_positive(a, value(), 1.0e6f);
+        else if (a == "--alpha") o.alpha = parse_float(a, value(), 0.0f, 1.0e6f);
+        else if (a == "--beta") o.beta = parse_float(a, value(), 0.0f, 1.0e6f);
+        else if (a == "--acceptance") o.acceptance = one_of(a, value(), {"soft", "hard"});
+        else if (a == "--estimator-sample") o.estimator_sample = one_of(a, value(), {"shared", "independent"});
+        else if (a == "--trace-reference") o.trace_reference = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
+        else if (a == "--reference-cache") {
+            o.reference_cache = value();
+            if (o.reference_cache.empty()) throw UsageError("--reference-cache: empty path");
+        }
         else throw UsageError("unknown option '" + a + "' (see --help)");
     }
     if (o.out.empty()) throw UsageError("--out: empty path");
+    if (o.trace_reference > 0 && o.reference)
+        throw UsageError("--trace-reference: cannot be combined with --reference (the trace renders ReSTIR frames)");
+    if (!o.reference_cache.empty() && o.trace_reference == 0) throw UsageError("--reference-cache: needs --trace-reference N");
     return o;
 }
 

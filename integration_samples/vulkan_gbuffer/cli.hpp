@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +38,20 @@ struct Options {
     bool validate = false;             // Khronos validation + synchronization validation
     std::string device;                // index or name substring; "" = first suitable device
     std::string export_dir;            // --export DIR: write the scene as seen at the last frame
+    // Variant knobs: each sets one PdfsimParams field when given; unset keeps
+    // pdfsim_params_default() (units and sources: the field comments in pdfsim/params.h).
+    std::optional<std::string> hybrid_count;      // lobe|reservoir -> hybrid_count
+    std::optional<float> n0;                      // > 0 -> hybrid_count_scale
+    std::optional<float> moving_light_lambda;     // >= 0 (0: the count reduction off) -> moving_light_lambda
+    std::optional<float> estimator_cap;           // 1 .. 30.75 frames -> estimator_cap
+    std::optional<float> history_cap;             // > 0, in units of the current M -> history_cap
+    std::optional<float> alpha;                   // >= 0 (0: no smoothing lobe) -> vmf_alpha
+    std::optional<float> beta;                    // >= 0 -> vmf_beta
+    std::optional<std::string> acceptance;        // soft|hard -> acceptance
+    std::optional<std::string> estimator_sample;  // shared|independent -> estimator_sample
+    // Error trace (trace_metrics.hpp): 0 = off; N > 0 reference samples per pixel every frame.
+    uint32_t trace_reference = 0;
+    std::string reference_cache;             // --reference-cache DIR: the trace's references ("" = none)
     bool help = false;
 };
 

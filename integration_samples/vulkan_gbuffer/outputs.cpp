@@ -55,21 +55,10 @@ ImageRGBA read_exr(const std::string& path) {
     }
 }
 
-void write_png(const std::string& path, const ImageRGBA& im, float exposure) {
-    std::vector<uint8_t> rows(size_t(im.width) * im.height * 3);
-    auto srgb = [](float x) {
-        x = std::clamp(x, 0.0f, 1.0f);
-        float s = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;  // IEC 61966-2-1
-        return static_cast<uint8_t>(std::lround(s * 255.0f));
-    };
-    for (size_t i = 0; i < size_t(im.width) * im.height; ++i) {
-        const float* p = &im.rgba[i * 4];
-        bool bad = !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]);
-        for (int c = 0; c < 3; ++c) {
-            float v = std::max(0.0f, p[c] * exposure);
-            rows[i * 3 + c] = bad ? (c == 1 ? 0 : 255) : srgb(v / (1.0f + v));
-        }
-    }
+namespace {
+
+// 8-bit RGB rows (width x height x 3) into a PNG file.
+void write_png_rows(const std::string& path, const ImageRGBA& im, const std::vector<uint8_t>& rows) {
     FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) throw std::runtime_error("cannot write " + path);
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -87,6 +76,37 @@ void write_png(const std::string& path, const ImageRGBA& im, float exposure) {
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
     if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const ImageRGBA& im, float exposure) {
+    std::vector<uint8_t> rows(size_t(im.width) * im.height * 3);
+    auto srgb = [](float x) {
+        x = std::clamp(x, 0.0f, 1.0f);
+        float s = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;  // IEC 61966-2-1
+        return static_cast<uint8_t>(std::lround(s * 255.0f));
+    };
+    for (size_t i = 0; i < size_t(im.width) * im.height; ++i) {
+        const float* p = &im.rgba[i * 4];
+        bool bad = !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]);
+        for (int c = 0; c < 3; ++c) {
+            float v = std::max(0.0f, p[c] * exposure);
+            rows[i * 3 + c] = bad ? (c == 1 ? 0 : 255) : srgb(v / (1.0f + v));
+        }
+    }
+    write_png_rows(path, im, rows);
+}
+
+void write_png_display(const std::string& path, const ImageRGBA& im) {
+    std::vector<uint8_t> rows(size_t(im.width) * im.height * 3);
+    for (size_t i = 0; i < size_t(im.width) * im.height; ++i) {
+        const float* p = &im.rgba[i * 4];
+        bool bad = !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]);
+        for (int c = 0; c < 3; ++c)
+            rows[i * 3 + c] = bad ? (c == 1 ? 0 : 255) : static_cast<uint8_t>(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
+    }
+    write_png_rows(path, im, rows);
 }
 
 size_t count_non_finite(const ImageRGBA& im) {

@@ -24,6 +24,10 @@ ImageRGBA read_exr(const std::string& path);
 // Throws std::runtime_error naming the file.
 void write_png(const std::string& path, const ImageRGBA& image, float exposure = 1.0f);
 
+// 8-bit PNG of rgb taken as display values in [0, 1] (clamped; no tone curve, no sRGB encoding):
+// for colour maps such as signed_error.png. NaN and Inf are magenta.
+void write_png_display(const std::string& path, const ImageRGBA& image);
+
 // Count of NaN or Inf floats in the image (every channel).
 size_t count_non_finite(const ImageRGBA& image);
 

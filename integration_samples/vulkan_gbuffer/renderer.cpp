@@ -424,7 +424,7 @@ std::vector<BufferInfo> Renderer::per_pixel_buffers() const {
         {"lobe states (current + previous)", 2 * lobe},
         {"final reservoirs (current + previous)", 2 * res},
         {"beauty (float4)", 16},
-        {"debug views (2 x float4)", 16 * VGB_DEBUG_PLANES},
+        {"debug views (" + std::to_string(VGB_DEBUG_PLANES) + " x float4)", 16 * VGB_DEBUG_PLANES},
         {"reference sums (2 x float4)", 32},
     };
 }

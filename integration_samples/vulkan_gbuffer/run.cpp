@@ -3,8 +3,11 @@
 #include "run.hpp"
 
 #include "outputs.hpp"
+#include "params_record.hpp"
+#include "reference_cache.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
+#include "trace_metrics.hpp"
 
 #include <pdfsim/host.hpp>
 
@@ -20,6 +23,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
 
 namespace vgb {
 
@@ -85,6 +91,32 @@ ImageRGBA channel_image(const std::vector<float>& buf, uint32_t w, uint32_t h, u
     return im;
 }
 
+// The reference sums (VGB_B_REFERENCE) as an image: rgb the mean, a the standard error of the
+// luminance.
+ImageRGBA reference_image(const std::vector<float>& ref, uint32_t w, uint32_t h) {
+    const size_t pixels = size_t(w) * h;
+    ImageRGBA im;
+    im.width = w;
+    im.height = h;
+    im.rgba.assign(pixels * 4, 0.0f);
+    for (size_t i = 0; i < pixels; ++i) {
+        double n = std::max(1.0f, ref[i * 4 + 3]);
+        for (int k = 0; k < 3; ++k) im.rgba[i * 4 + k] = float(ref[i * 4 + k] / n);
+        double lum = pdfsim_luminance(glm::vec3(im.rgba[i * 4], im.rgba[i * 4 + 1], im.rgba[i * 4 + 2]));
+        double var = std::max(0.0, ref[(pixels + i) * 4] / n - lum * lum) * n / std::max(1.0, n - 1.0);
+        im.rgba[i * 4 + 3] = float(std::sqrt(var / n));  // a: standard error of the luminance
+    }
+    return im;
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    if (!f) throw std::runtime_error("cannot read " + path);
+    return s.str();
+}
+
 }  // namespace
 
 int run(const Options& o) {
@@ -117,6 +149,17 @@ int run(const Options& o) {
     params.visibility_reuse = o.visibility_reuse ? 1u : 0u;
     params.viewport_width = o.width;
     params.viewport_height = o.height;
+    // Variant knobs (cli.hpp): only the ones given change the defaults.
+    if (o.hybrid_count) params.hybrid_count = *o.hybrid_count == "reservoir" ? PDFSIM_HYBRID_COUNT_RESERVOIR : PDFSIM_HYBRID_COUNT_LOBE;
+    if (o.n0) params.hybrid_count_scale = *o.n0;
+    if (o.moving_light_lambda) params.moving_light_lambda = *o.moving_light_lambda;
+    if (o.estimator_cap) params.estimator_cap = *o.estimator_cap;
+    if (o.history_cap) params.history_cap = *o.history_cap;
+    if (o.alpha) params.vmf_alpha = *o.alpha;
+    if (o.beta) params.vmf_beta = *o.beta;
+    if (o.acceptance) params.acceptance = *o.acceptance == "hard" ? PDFSIM_ACCEPTANCE_HARD : PDFSIM_ACCEPTANCE_SOFT;
+    if (o.estimator_sample)
+        params.estimator_sample = *o.estimator_sample == "independent" ? PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT : PDFSIM_ESTIMATOR_SAMPLE_SHARED;
     const std::string bad = pdfsim::validate_params(params);
     if (!bad.empty()) throw UsageError("parameters: " + bad);
 
@@ -133,10 +176,48 @@ int run(const Options& o) {
     c.modes = pdfsim_uint4(quarters, o.adaptive ? 1u : 0u, o.writeback ? 1u : 0u, o.visibility_reuse ? 0u : 1u);
     const float aspect = float(o.width) / float(o.height);
 
+    // ---- error trace: a reference at every frame's primary hits (trace_metrics.hpp) ---------------
+    const uint32_t pixels = o.width * o.height;
+    // Renders samples 0 .. samples - 1 of the reference pass at the G-buffer of render(c, frame),
+    // in batches of kBatch; returns the GPU ms of each batch. The samples' random numbers depend on
+    // their index only, so the batch size does not change the image.
+    constexpr uint32_t kBatch = 64;  // the --reference batch since issue 6: a short dispatch on lavapipe
+    static_assert(kBatch <= VGB_MAX_REFERENCE_BATCH, "the shader loop stops at VGB_MAX_REFERENCE_BATCH");
+    auto render_reference = [&](VgbFrameConstants& k, uint32_t frame, uint32_t samples, uint32_t stream, bool progress) {
+        renderer.clear_reference();
+        std::vector<double> batch_ms;
+        for (uint32_t done = 0; done < samples;) {
+            k.reference.x = done;
+            k.reference.y = std::min<uint32_t>(kBatch, samples - done);
+            k.reference.w = stream;
+            renderer.reference(k, frame);
+            batch_ms.push_back(renderer.pass_ms[kPassReference]);
+            done += k.reference.y;
+            if (progress) std::fprintf(stderr, "\rreference: %u / %u samples per pixel", done, samples);  // as before the trace
+        }
+        if (progress) std::fprintf(stderr, "\n");
+        return batch_ms;
+    };
+    const bool progress_line = ::isatty(::fileno(stderr)) != 0;  // "\r" progress only on a terminal
+    std::unique_ptr<ErrorTrace> trace;
+    std::unique_ptr<ReferenceCache> cache;
+    ReferenceKey key;
+    ImageRGBA trace_reference, trace_beauty;  // the last frame's
+    std::vector<float> trace_gbuf0, trace_gbuf1;
+    size_t cache_hits = 0;
+    if (o.trace_reference > 0) {
+        trace = std::make_unique<ErrorTrace>(o.width, o.height);
+        cache = std::make_unique<ReferenceCache>(o.reference_cache);
+        key.scene_content = read_file(scene_path);
+        key.vpls = static_cast<uint32_t>(static_data.vpls.size());
+        key.width = o.width;
+        key.height = o.height;
+        key.samples = o.trace_reference;
+    }
+
     // ---- frame loop -------------------------------------------------------------------------------
     std::map<int, std::vector<double>> pass_times;
     std::vector<double> frame_times, rays_per_frame;
-    const uint32_t pixels = o.width * o.height;
     uint32_t last = o.frames - 1;
     for (uint32_t f = 0; f < o.frames; ++f) {
         SceneFrameData fd = build_frame_data(scene, f);
@@ -149,43 +230,61 @@ int run(const Options& o) {
         set_columns(c.prev_view_proj, view_projection(fd.prev_camera, aspect));
         c.camera_position = pdfsim_float4(fd.camera.position, 0.0f);
         c.prev_camera_position = pdfsim_float4(fd.prev_camera.position, 0.0f);
-        c.reference = pdfsim_uint4(0u, 0u, f > 0 ? 1u : 0u, 0u);
+        c.reference = pdfsim_uint4(0u, 0u, f > 0 ? 1u : 0u, c.params.frame_index & 0xffffu);
         const bool restir = !o.reference;
         if (o.reference && f != last) continue;  // the reference needs only the last frame's G-buffer
         renderer.render(c, f, restir);
-        if (restir) {
-            std::vector<float> dbg = renderer.read_floats(VGB_B_DEBUG, f);
-            double rays = 0.0;
-            for (uint32_t i = 0; i < pixels; ++i) rays += dbg[(size_t(pixels) + i) * 4 + 3];
-            rays_per_frame.push_back(rays);
-        }
+        double frame_ms = 0.0;
+        for (int p = 0; p < kPassCount; ++p) frame_ms += std::max(0.0, renderer.pass_ms[p]);
         if (f >= o.warmup || o.frames <= o.warmup) {
-            double total = 0.0;
             for (int p = 0; p < kPassCount; ++p)
-                if (renderer.pass_ms[p] >= 0.0) {
-                    pass_times[p].push_back(renderer.pass_ms[p]);
-                    total += renderer.pass_ms[p];
-                }
-            frame_times.push_back(total);
+                if (renderer.pass_ms[p] >= 0.0) pass_times[p].push_back(renderer.pass_ms[p]);
+            frame_times.push_back(frame_ms);
+        }
+        if (!restir) continue;
+        std::vector<float> dbg = renderer.read_floats(VGB_B_DEBUG, f);
+        double rays = 0.0;
+        for (uint32_t i = 0; i < pixels; ++i) rays += dbg[(size_t(pixels) + i) * 4 + 3];
+        rays_per_frame.push_back(rays);
+        if (!trace) continue;
+        // The trace's reference of this frame: from the cache, or rendered now at this frame's
+        // G-buffer (still the current half) with the seed-independent stream.
+        key.frame = f;
+        ImageRGBA ref;
+        double ref_ms = 0.0;
+        const bool hit = cache->load(key, ref);
+        if (hit) {
+            ++cache_hits;
+        } else {
+            for (double ms : render_reference(c, f, o.trace_reference, VGB_TRACE_REFERENCE_STREAM, false)) ref_ms += std::max(0.0, ms);
+            ref = reference_image(renderer.read_floats(VGB_B_REFERENCE, f), o.width, o.height);
+            cache->store(key, ref);
+        }
+        std::vector<float> beauty_buf = renderer.read_floats(VGB_B_BEAUTY, f);
+        std::vector<float> gbuf0 = renderer.read_floats(VGB_B_GBUFFER, f), gbuf1 = renderer.read_floats(VGB_B_GBUFFER + 1, f);
+        TraceFrameImages ti;
+        ti.beauty = beauty_buf.data();
+        ti.reference = ref.rgba.data();
+        ti.position = gbuf0.data();
+        ti.normal = gbuf1.data();
+        ti.age = dbg.data() + size_t(2) * pixels * 4;
+        TraceFrameMetrics& m = trace->add_frame(f, ti, frame_ms);
+        m.reference_ms = ref_ms;
+        m.reference_cached = hit;
+        if (progress_line) std::fprintf(stderr, "\rtrace: frame %u / %u, smape %.4f, bias %+.4f%s", f + 1, o.frames, m.smape, m.bias, f == last ? "\n" : "");
+        if (f == last) {
+            trace_reference = std::move(ref);
+            trace_gbuf0 = std::move(gbuf0);
+            trace_gbuf1 = std::move(gbuf1);
         }
     }
 
     // ---- reference: batches of independent samples at the last frame's primary hits -------------
+    // (stream: per seed and frame, as before the trace existed)
     uint32_t ref_done = 0;
     if (o.reference) {
-        renderer.clear_reference();
-        const uint32_t batch = 64;  // <= VGB_MAX_REFERENCE_BATCH (passes.h)
-        std::vector<double> ref_ms;
-        while (ref_done < o.reference_samples) {
-            c.reference.x = ref_done;
-            c.reference.y = std::min(batch, o.reference_samples - ref_done);
-            renderer.reference(c, last);
-            ref_ms.push_back(renderer.pass_ms[kPassReference]);
-            ref_done += c.reference.y;
-            std::fprintf(stderr, "\rreference: %u / %u samples per pixel", ref_done, o.reference_samples);
-        }
-        std::fprintf(stderr, "\n");
-        pass_times[kPassReference] = ref_ms;
+        pass_times[kPassReference] = render_reference(c, last, o.reference_samples, c.params.frame_index & 0xffffu, true);
+        ref_done = o.reference_samples;
     }
 
     // ---- outputs ----------------------------------------------------------------------------------
@@ -208,18 +307,7 @@ int run(const Options& o) {
     size_t non_finite = 0;
     ImageRGBA beauty;
     if (o.reference) {
-        std::vector<float> ref = renderer.read_floats(VGB_B_REFERENCE, last);
-        beauty.width = w;
-        beauty.height = h;
-        beauty.rgba.assign(size_t(pixels) * 4, 0.0f);
-        for (size_t i = 0; i < pixels; ++i) {
-            double n = std::max(1.0f, ref[i * 4 + 3]);
-            double lum = 0.0;
-            for (int k = 0; k < 3; ++k) beauty.rgba[i * 4 + k] = float(ref[i * 4 + k] / n);
-            lum = pdfsim_luminance(glm::vec3(beauty.rgba[i * 4], beauty.rgba[i * 4 + 1], beauty.rgba[i * 4 + 2]));
-            double var = std::max(0.0, ref[(pixels + i) * 4] / n - lum * lum) * n / std::max(1.0, n - 1.0);
-            beauty.rgba[i * 4 + 3] = float(std::sqrt(var / n));  // a: standard error of the luminance
-        }
+        beauty = reference_image(renderer.read_floats(VGB_B_REFERENCE, last), w, h);
         non_finite += count_non_finite(beauty);
         save("reference", beauty, 1.0f);
     } else {
@@ -246,6 +334,28 @@ int run(const Options& o) {
         written.push_back("acceptance");
         save("rejected", rejected, o.neighbors > 0 ? 1.0f / float(o.neighbors) : 1.0f);
         save("m", m, 1.0f / 20.0f);
+        ImageRGBA age = channel_image(dbg, w, h, 2, 0);
+        non_finite += count_non_finite(age);
+        save("age", age, 1.0f / 8.0f);
+    }
+    double signed_error_scale = -1.0;
+    if (trace) {
+        // The trace's last frame: its reference, the signed luminance error, the G-buffer plane
+        // of the glossy mask (normal.exr: shading normal, roughness in a).
+        non_finite += count_non_finite(trace_reference);
+        save("reference", trace_reference, 1.0f);
+        TraceFrameImages ti;
+        ti.beauty = beauty.rgba.data();
+        ti.reference = trace_reference.rgba.data();
+        ti.position = trace_gbuf0.data();
+        SignedErrorImages se = signed_error_images(ti, w, h);
+        non_finite += count_non_finite(se.linear);
+        write_exr((out / "signed_error.exr").string(), se.linear);
+        write_png_display((out / "signed_error.png").string(), se.view);
+        written.push_back("signed_error");
+        signed_error_scale = se.scale;
+        write_exr((out / "normal.exr").string(), plane_image(trace_gbuf1, w, h, 0));
+        written.push_back("normal");
     }
 
     // ---- rays, timings, memory ------------------------------------------------------------------
@@ -281,14 +391,35 @@ int run(const Options& o) {
     rec["reference_samples"] = ref_done;
     rec["non_finite_values"] = non_finite;
     rec["surface_pixels"] = surface_pixels;
-    nlohmann::json ms;
+    // The parameters of the last frame as the shaders saw them (frame_index included).
+    PdfsimParams used = params;
+    used.frame_index = last + o.seed * 0x9E3779B9u;
+    rec["params"] = params_json(used);
+    nlohmann::json ms, ms_frames;
     std::printf("%-10s %10s\n", "pass", "median ms");
     for (const auto& [p, v] : pass_times) {
         ms[pass_name(p)] = median(v);
+        ms_frames[pass_name(p)] = v;
         std::printf("%-10s %10.3f\n", pass_name(p), median(v));
     }
     rec["pass_ms_median"] = ms;
+    rec["pass_ms"] = ms_frames;  // per frame after warm-up (reference: per batch)
     rec["frame_ms_median"] = o.reference ? -1.0 : median(frame_times);
+    rec["frame_ms"] = o.reference ? std::vector<double>() : frame_times;
+    if (trace) {
+        nlohmann::json t = trace->to_json(o.trace_reference, o.warmup);
+        t["reference_cache"] = cache->enabled() ? o.reference_cache : "";
+        t["reference_cache_hits"] = cache_hits;
+        t["signed_error_scale"] = signed_error_scale;
+        rec["trace"] = t;
+        rec["reference_cache_hits"] = cache_hits;
+        rec["signed_error_scale"] = signed_error_scale;
+        const nlohmann::json& sm = t["summary"];
+        std::printf("trace (%u spp reference, mean over frames >= %u): smape %.4f, relmse %.4f, bias %+.4f, flicker %.4f, "
+                    "recover frame %lld, cache hits %zu / %u\n",
+                    o.trace_reference, o.warmup, sm["smape"].get<double>(), sm["relmse"].get<double>(), sm["bias"].get<double>(),
+                    sm["flicker"].get<double>(), static_cast<long long>(sm["recover_frames"].get<int64_t>()), cache_hits, o.frames);
+    }
     if (!o.reference) std::printf("%-10s %10.3f  (median over %zu frames after %u warm-up)\n", "frame", median(frame_times), frame_times.size(), o.warmup);
     nlohmann::json mem = nlohmann::json::array();
     double total_bpp = 0.0;

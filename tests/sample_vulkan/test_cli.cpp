@@ -27,6 +27,28 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--scene '" + test_scene("malformed") + "'", "not valid JSON"},
         {"--scene '" + test_scene("out_of_range") + "'", "objects[0].radius"},
         {"--scene no_such_scene", "no_such_scene"},
+        // the variant knobs (issue 7): each bad value names its option
+        {"--hybrid-count frames", "--hybrid-count"},
+        {"--n0 0", "--n0"},
+        {"--n0 -3", "--n0"},
+        {"--n0 nan", "--n0"},
+        {"--moving-light-lambda -1", "--moving-light-lambda"},
+        {"--estimator-cap 0.5", "--estimator-cap"},
+        {"--estimator-cap 31", "--estimator-cap"},
+        {"--history-cap 0", "--history-cap"},
+        {"--alpha x", "--alpha"},
+        {"--alpha -1", "--alpha"},
+        {"--beta -0.5", "--beta"},
+        {"--beta inf", "--beta"},
+        {"--acceptance maybe", "--acceptance"},
+        {"--estimator-sample both", "--estimator-sample"},
+        // the error trace
+        {"--trace-reference 0", "--trace-reference"},
+        {"--trace-reference 12x", "--trace-reference"},
+        {"--trace-reference", "--trace-reference"},
+        {"--trace-reference 64 --reference", "--trace-reference"},
+        {"--reference-cache /tmp", "--reference-cache"},
+        {"--trace-reference 64 --reference-cache ''", "--reference-cache"},
     };
     for (const Case& c : cases) {
         INFO("args: " << c.args);
@@ -38,4 +60,9 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
     RunResult help = run_sample("--help");
     CHECK(help.status == 0);
     CHECK(help.output.find("--rpp") != std::string::npos);
+    for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--alpha", "--beta",
+                            "--acceptance", "--estimator-sample", "--trace-reference", "--reference-cache"}) {
+        INFO("--help lists " << opt);
+        CHECK(help.output.find(opt) != std::string::npos);
+    }
 }

@@ -31,7 +31,7 @@
 #define VGB_B_RESERVOIRS 24      // PdfsimPackedReservoir[pixels]: this frame's final reservoirs (shading, next history)
 #define VGB_B_RESERVOIRS_PREV 25 // PdfsimPackedReservoir[pixels]: the previous frame's (temporal history)
 #define VGB_B_BEAUTY 26          // float4[pixels]: linear radiance (W m^-2 sr^-1), a = 1
-#define VGB_B_DEBUG 27           // float4[2 * pixels]: debug views (VGB_DEBUG_*)
+#define VGB_B_DEBUG 27           // float4[VGB_DEBUG_PLANES * pixels]: debug views (VGB_DEBUG_*)
 #define VGB_B_REFERENCE 28       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
 #define VGB_BINDING_COUNT 29
 
@@ -39,7 +39,22 @@
 //   plane 0: lobe axis xyz (unit, 0 when empty), w: vMF sharpness
 //   plane 1: x: mean acceptance weight of the visited spatial neighbours (-1: none visited),
 //            y: rejected-neighbour count (visited minus used), z: final reservoir M, w: shadow rays traced
-#define VGB_DEBUG_PLANES 2
+//   plane 2: x: age = the stored lobe state's frame count after the temporal pass (whole frames:
+//            1 = history began this frame, i.e. disoccluded or first frame; 0 = sky; saturates at
+//            estimator_cap + 1 and the moving-light reduction shortens it); y, z, w: 0
+#define VGB_DEBUG_PLANES 3
+
+// Largest reference batch per dispatch (the host splits the samples into batches of at most
+// this, run.cpp): bounds the shader loop and keeps one dispatch well under a second on lavapipe
+// at 640x360.
+#define VGB_MAX_REFERENCE_BATCH 256u
+
+// Random stream of the error trace's reference (--trace-reference; PDFSIM_RNG_STREAM_USER + it):
+// one fixed stream, above every --reference stream (0 .. 0xffff), independent of --seed and of
+// the frame, so the trace's reference noise is the same for every seed, method and frame (two
+// frames with the same primary hits get the same reference: the flicker and change masks compare
+// geometry and lighting, not reference noise).
+#define VGB_TRACE_REFERENCE_STREAM 65536u
 
 struct VgbFrameConstants
 {
@@ -52,7 +67,8 @@ struct VgbFrameConstants
     pdfsim_uint4 modes;             // x: final-ray quarters 0..4 (--rpp 1 -> 0 ... 2 -> 4); y: adaptive;
                                     // z: final-visibility write-back; w: visibility inside every target (--no-visibility-reuse)
     pdfsim_uint4 reference;         // x: first reference sample index, y: samples in this dispatch (--reference);
-                                    // z: 1 when a previous frame exists (temporal history valid), w: 0
+                                    // z: 1 when a previous frame exists (temporal history valid);
+                                    // w: the reference's random stream (above PDFSIM_RNG_STREAM_USER)
 };
 
 #endif  // VGB_FRAME_CONSTANTS_H

@@ -11,9 +11,7 @@
 #define VGB_PASS_SHADE 4
 #define VGB_PASS_REFERENCE 5
 
-// Largest reference batch per dispatch (the host splits --reference-samples into batches):
-// bounds the shader loop and keeps one dispatch well under a second on lavapipe at 640x360.
-#define VGB_MAX_REFERENCE_BATCH 256u
+// VGB_MAX_REFERENCE_BATCH (frame_constants.h) bounds the reference loop.
 // A pixel whose lobe history is shorter than this many frames counts as "short history" for
 // --adaptive (the talk's adaptive mode gives such pixels the final ray first) [chosen here:
 // a quarter of the estimator cap's default 20].
@@ -118,6 +116,8 @@ void vgb_pass_shade(pdfsim_uint2 pixel)
     PdfsimVmf vmf = pdfsim_lobe_state_to_vmf(lobe);
     pdfsim_bool has_lobe = dot(lobe.mean, lobe.mean) > 0.0f;
     g_debug[i] = has_lobe ? pdfsim_float4(vmf.axis.x, vmf.axis.y, vmf.axis.z, vmf.sharpness) : pdfsim_float4(0.0f, 0.0f, 0.0f, 0.0f);
+    // The spatial pass does not change g_lobes: this is the state the temporal pass stored.
+    g_debug[2u * n + i] = pdfsim_float4(lobe.count, 0.0f, 0.0f, 0.0f);
     if (!pdfsim_bridge_load_surface(pdfsim_int2(pixel), false, s))
     {
         g_beauty[i] = pdfsim_float4(0.0f, 0.0f, 0.0f, 1.0f);
@@ -152,7 +152,9 @@ void vgb_pass_shade(pdfsim_uint2 pixel)
 // 5. Reference: independent light samples (alias table by power) with full visibility and no
 // reuse, at this frame's primary hits. Adds sum(f L V / pmf) (rgb), the sample count, and
 // sum(luminance^2) for the standard error. Samples reference.x .. reference.x + reference.y - 1
-// use their own random stream, so batches never repeat a sample.
+// use their own random stream, so batches never repeat a sample; the stream is
+// PDFSIM_RNG_STREAM_USER + reference.w (the host's choice: per seed and frame for --reference,
+// VGB_TRACE_REFERENCE_STREAM for the error trace).
 void vgb_pass_reference(pdfsim_uint2 pixel)
 {
     pdfsim_uint i = vgb_pixel_index(pixel);
@@ -168,7 +170,7 @@ void vgb_pass_reference(pdfsim_uint2 pixel)
         pdfsim_float3 c = pdfsim_float3(0.0f, 0.0f, 0.0f);
         if (hit)
         {
-            PdfsimRng rng = pdfsim_rng_init(pixel, g_frame[0].reference.x + k, PDFSIM_RNG_STREAM_USER + (g_frame[0].params.frame_index & 0xffffu));
+            PdfsimRng rng = pdfsim_rng_init(pixel, g_frame[0].reference.x + k, PDFSIM_RNG_STREAM_USER + g_frame[0].reference.w);
             pdfsim_float u0 = pdfsim_rng_next(rng);
             pdfsim_float u1 = pdfsim_rng_next(rng);
             pdfsim_uint id;
