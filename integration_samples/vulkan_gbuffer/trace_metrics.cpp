@@ -76,7 +76,7 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
         const double d = l[i] - r[i];
         all.add(a, ref, d, r[i]);
         if (r[i] > 0.0 && r[i] < contact_below) contact.add(a, ref, d, r[i]);
-        if (double(im.normal[i * 4 + 3]) <= kTraceGlossyRoughness) glossy.add(a, ref, d, r[i]);
+        if (im.normal[i * 4 + 3] <= kTraceGlossyRoughness) glossy.add(a, ref, d, r[i]);
         const double age = double(im.age[i * 4]);
         if (age <= double(kTraceYoungAge)) young.add(a, ref, d, r[i]);
         if (last_change_[i] >= 1 && last_change_[i] >= change_since) changed.add(a, ref, d, r[i]);

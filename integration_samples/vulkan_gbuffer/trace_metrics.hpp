@@ -31,7 +31,8 @@ namespace vgb {
 // The thresholds, each stated by the contract (issue 7) and used nowhere else.
 constexpr double kTraceRelmseEpsilon = 0.01;    // relmse denominator r^2 + 0.01: the usual epsilon, keeps black pixels finite
 constexpr double kTraceContactFraction = 0.5;   // contact (shadow) pixels: R below half the mean lit R (as tests/sample_vulkan)
-constexpr double kTraceGlossyRoughness = 0.3;   // glossy pixels: roughness at most 0.3
+constexpr float kTraceGlossyRoughness = 0.3f;   // glossy pixels: roughness at most 0.3, compared in float as stored
+                                                // (so a material of roughness 0.3 counts: 0.3f > 0.3 in double)
 constexpr double kTraceStaticPosition = 1e-3;   // static pixel: primary hit moved at most 1e-3 x its depth
 constexpr double kTraceStaticReference = 0.02;  // ... and its reference changed at most 2 %
 constexpr double kTraceChangeFraction = 0.25;   // changed pixel: reference changed by more than 25 %

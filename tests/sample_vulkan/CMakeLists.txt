@@ -3,7 +3,8 @@
 #   sample_vulkan_cli_tests   bad input exits 2 naming the option or field (no GPU work)   label cpu
 #   sample_vulkan_tests       scenes x methods under validation, determinism, GLSL = HLSL,
 #                             reference vs closed form and its convergence, contact-shadow
-#                             behaviour of the heuristics, bias correction                label gpu
+#                             behaviour of the heuristics, bias correction, the error
+#                             trace (--trace-reference: errors, cache, seed independence)  label gpu
 if(NOT TARGET pdfsim_vulkan_gbuffer)
     return()
 endif()
@@ -25,7 +26,7 @@ if(TARGET sample_vulkan_cli_tests)
     add_dependencies(sample_vulkan_cli_tests pdfsim_vulkan_gbuffer)
 endif()
 pdfsim_add_catch_test(sample_vulkan_tests LABEL gpu
-    SOURCES test_scenes_methods.cpp test_determinism.cpp test_reference.cpp test_behaviour.cpp
+    SOURCES test_scenes_methods.cpp test_determinism.cpp test_reference.cpp test_behaviour.cpp test_trace.cpp
     LIBS sample_vulkan_support vgb_scene)
 if(TARGET sample_vulkan_tests)
     add_dependencies(sample_vulkan_tests pdfsim_vulkan_gbuffer)
