@@ -209,7 +209,7 @@ TEST_CASE("false positives: control, two single lights 10 degrees apart are told
     double ref = stabref::method_acceptance(a.mean(), b.mean());
     STAB_PRINT("| control: 1 light vs 1 light 10 deg away | | | | %.3e | %.3e | %.3e | | %.3e |\n", double(acc), ref,
                s_true, std::pow(s_true, stabref::kBeta));
-    CHECK(std::abs(double(acc) - ref) <= 1e-4);
+    CHECK(std::abs(double(acc) - ref) <= 2e-3 * ref);  // relative: beta = 30 times float rounding of log S
     CHECK(acc < 1e-3f);
     CHECK(std::pow(s_true, stabref::kBeta) < 1e-3);
 }
