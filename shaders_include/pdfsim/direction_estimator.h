@@ -60,6 +60,22 @@ PDFSIM_FUNC PdfsimLobeState pdfsim_lobe_state_sanitize(PdfsimLobeState s)
     return o;
 }
 
+// Shortens a history longer than `cap` frames (clamped to 1 .. PDFSIM_LOBE_MAX_COUNT - 1) to the
+// cap, its weight sum by the same factor. pdfsim_lobe_state_update does this first; the temporal
+// stage also does it before the moving-light reduction, so the reduction shortens the history
+// the update will use: applied to an uncapped count of cap + 1 instead, any factor above
+// cap / (cap + 1) was undone by the cap (no effect below about 0.57 degrees per frame at lambda = 1000).
+PDFSIM_FUNC void pdfsim_lobe_state_cap(PDFSIM_INOUT(PdfsimLobeState) s, pdfsim_float cap)
+{
+    s = pdfsim_lobe_state_sanitize(s);
+    pdfsim_float c = pdfsim_clamp_finite(cap, 1.0f, PDFSIM_LOBE_MAX_COUNT - 1.0f);
+    if (s.count > c)
+    {
+        s.weight = s.weight * (c / s.count);
+        s.count = c;
+    }
+}
+
 // One temporal update with this frame's sample: unit direction `dir` from the pixel to the
 // sample and its resampling weight `weight` (0 when the sample was occluded or there is none).
 // Only the sign of `weight` is used: a visible sample has weight 1 (unit weights, see the file
@@ -70,13 +86,7 @@ PDFSIM_FUNC PdfsimLobeState pdfsim_lobe_state_sanitize(PdfsimLobeState s)
 PDFSIM_FUNC void pdfsim_lobe_state_update(PDFSIM_INOUT(PdfsimLobeState) s, pdfsim_float3 dir, pdfsim_float weight,
                                          pdfsim_float cap)
 {
-    s = pdfsim_lobe_state_sanitize(s);
-    pdfsim_float c = pdfsim_clamp_finite(cap, 1.0f, PDFSIM_LOBE_MAX_COUNT - 1.0f);
-    if (s.count > c)
-    {
-        s.weight = s.weight * (c / s.count);
-        s.count = c;
-    }
+    pdfsim_lobe_state_cap(s, cap);
     // Unit weights: only whether the sample was visible counts (see the file comment).
     pdfsim_float w = pdfsim_sanitize_weight(weight) > 0.0f ? 1.0f : 0.0f;
     pdfsim_float len = pdfsim_safe_length(dir);

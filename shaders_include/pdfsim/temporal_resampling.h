@@ -196,6 +196,8 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     {
         pdfsim_float3 before = pdfsim_bridge_sample_vector(previous_surface, h.light_id, h.light_uv, true);
         pdfsim_float3 now = pdfsim_bridge_sample_vector(previous_surface, h.light_id, h.light_uv, false);
+        // Cap first, then reduce: the reduction then always shortens what the update averages over.
+        pdfsim_lobe_state_cap(res.lobe, p.estimator_cap);
         pdfsim_lobe_state_reduce(res.lobe, pdfsim_moving_light_factor(before, now, p.moving_light_lambda));
     }
 

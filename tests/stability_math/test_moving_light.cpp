@@ -169,8 +169,8 @@ int frames_code(double angle_deg, float lambda, bool packed, double* residual_de
 }
 
 // The same by the recurrence in double: converged state (mean d0, weight = count = cap + 1),
-// then per frame: the reduction f = exp(-lambda (1 - cos)) of count and weight (only in the frame
-// whose previous pose differs), the cap, the running mean with the sample d1.
+// then per frame: the cap, the reduction f = exp(-lambda (1 - cos)) of count and weight (only in
+// the frame whose previous pose differs), the running mean with the sample d1.
 int frames_recurrence(double angle_deg, double lambda, double* first_factor)
 {
     const double cap = 20.0;
@@ -183,13 +183,13 @@ int frames_recurrence(double angle_deg, double lambda, double* first_factor)
         double f = 1.0;
         if (k == 1 && lambda > 0.0) f = std::exp(-lambda * (1.0 - std::cos(stabref::rad(angle_deg))));
         if (k == 1) *first_factor = f;
-        count *= f;
-        weight *= f;
-        if (count > cap)
+        if (count > cap)  // the temporal stage caps first (pdfsim_lobe_state_cap), then reduces
         {
             weight *= cap / count;
             count = cap;
         }
+        count *= f;
+        weight *= f;
         mean = mean + (d1 - mean) * (1.0 / (weight + 1.0));
         weight += 1.0;
         count += 1.0;
@@ -280,13 +280,13 @@ double lag_recurrence(double omega_deg, int frames, double lambda, double* count
     double f = lambda > 0.0 ? std::exp(-lambda * (1.0 - std::cos(stabref::rad(omega_deg)))) : 1.0;
     for (int k = 1; k <= frames; ++k)
     {
-        count *= f;
-        weight *= f;
-        if (count > cap)
+        if (count > cap)  // the temporal stage caps first (pdfsim_lobe_state_cap), then reduces
         {
             weight *= cap / count;
             count = cap;
         }
+        count *= f;
+        weight *= f;
         mean = mean + (dir(k) - mean) * (1.0 / (weight + 1.0));
         weight += 1.0;
         count += 1.0;
@@ -313,14 +313,12 @@ TEST_CASE("moving light: steady lag behind a light that keeps moving", "[stabili
                       << " (recurrence " << on_ref << ")");
         CHECK(std::abs(off_code - off_ref) <= 0.02 + 1e-3 * off_ref);
         CHECK(std::abs(on_code - on_ref) <= 0.02 + 1e-3 * on_ref);
-        if (21.0 * f >= 20.0)
-        {
-            // The reduction is absorbed by the cap: a converged history of count 21 shortened by
-            // f >= 20/21 is still above the cap, which cuts it to 20 as it would have anyway
-            // (lambda (1 - cos omega) <= log(21 / 20): omega <= 0.566 degrees per frame at lambda = 1000).
-            CHECK(on_code == off_code);
-        }
-        else
+        // The stage caps the history before it reduces it, so even a slow light (f close to 1)
+        // shortens the lag. (When the reduction came first, a count of 21 shortened by f >= 20/21
+        // was cut back to 20 by the cap anyway: no effect below 0.566 degrees per frame.)
+        CHECK(on_ref < off_ref);
+        CHECK(on_code < off_code);
+        if (1.0 / (1.0 - f) < 0.5 * 21.0)  // the steady count 1 / (1 - f) is below half the converged 21
         {
             CHECK(on_ref < 0.5 * off_ref);
             CHECK(on_code < 0.5 * off_code);
