@@ -1,4 +1,4 @@
-// run.cpp - see run.hpp. Reads top to bottom: scene, parameters, Vulkan, frame loop,
+// run.cpp - see run.hpp. Reads top to bottom: scene, parameters, Vulkan, error trace set-up, frame loop (with the trace),
 // reference, outputs, record.
 #include "run.hpp"
 
