@@ -107,7 +107,7 @@ TEST_CASE("stability_sample: moving light - the count reduction shortens the lag
         const bool holds = mean(gain) > 3.0 * standard_error(gain) && mean(gain) > 0;
         std::printf("moving light %-28s smape frames 16..29: lambda 1000 %s, lambda 0 %s, gain %s%s\n", variants[i].name,
                     describe(with).c_str(), describe(without).c_str(), describe(gain).c_str(),
-                    holds ? "" : ": KNOWN FAILURE (not counted), the reduction does not help");
+                    holds ? "" : i == 1 ? ": KNOWN FAILURE (not counted), the reduction does not help" : ": FAILS (asserted)");
         INFO(variants[i].name << ": lambda 0 minus lambda 1000, mean smape over frames 16..29: " << describe(gain));
         if (i == 1) CHECK_NOFAIL(holds);
         else CHECK(holds);
