@@ -1,0 +1,214 @@
+#!/usr/bin/python3
+"""sweep_plan.py - what scripts/sweep.py runs: the modes (tiny, quick, study, full), their groups of
+configurations, the variants (named knob sets of the sample) and each run's command line and key.
+
+A run is one sample invocation: a configuration (everything but the seed) at one seed. A group is a
+cross product of lists; a mode is a list of groups plus a timing part and a scaling part (both
+timings only, no trace). The timing part repeats geometric, pdfsim and hybrid at equal rpp in an
+interleaved order (repeat, rpp, method), so that a change of the machine's load over the sweep
+falls on every method alike: the frame-time ratios are read from it.
+"""
+import hashlib
+import itertools
+import json
+
+METHODS = ["none", "geometric", "material", "lin", "pdfsim", "hybrid"]
+SCENES = ["contact", "glossy", "materials", "animated"]  # the sample's built-in scenes
+NORMALIZATIONS = ["inv_m", "pairwise", "pairwise_soft"]
+BIAS_CORRECTIONS = ["off", "ray_traced"]
+RPPS = [1.0, 1.25, 1.5, 1.75, 2.0]
+
+# Visibility modes: (visibility, rpp asked). reuse = the initial sample's shadow ray reused plus the
+# final ray for (rpp - 1) of the pixels; adaptive = final rays first to pixels with a lobe history
+# shorter than 5 frames (the sample's --adaptive), at rpp 1 so that only disocclusions pay;
+# none = --no-visibility-reuse (visibility inside every resampled target, the talk's many-ray mode).
+VIS_REUSE = [("reuse", r) for r in RPPS]
+VIS_ALL = VIS_REUSE + [("adaptive", 1.0), ("none", 1.0)]
+
+# Variants: the sample's knobs (docs: /tmp contract, integration_samples/vulkan_gbuffer --help) that
+# name an alternative to a default, and the methods each one changes (a knob that a method ignores
+# would only repeat that method's default run).
+VARIANTS = {
+    "default": ([], METHODS),
+    # The talk counts the hybrid's history by the reservoir's M (N0 = 20 candidates); the SDK
+    # default counts lobe frames (docs/math.md s.8).
+    "talk": (["--hybrid-count", "reservoir"], ["hybrid"]),
+    # cpu_frame --sweep found N0 = 8 frames better than 20 for the lobe count (docs/math.md s.8).
+    "n0-8": (["--n0", "8"], ["hybrid"]),
+    # The moving-light count reduction off (lambda = 0): chart 3's comparison on the animated scene.
+    "no-lambda": (["--moving-light-lambda", "0"], ["pdfsim", "hybrid"]),
+    "hard": (["--acceptance", "hard"], ["pdfsim", "hybrid"]),
+    "independent": (["--estimator-sample", "independent"], ["pdfsim", "hybrid"]),
+}
+
+PASSES = ["gbuffer", "initial", "temporal", "spatial", "shade"]
+
+
+def group(scenes, methods, vis, variants=("default",), norms=("inv_m",), bcs=("off",), **over):
+    return dict(scenes=list(scenes), methods=list(methods), vis=list(vis), variants=list(variants),
+                norms=list(norms), bcs=list(bcs), over=over)
+
+
+def _modes():
+    three = ["geometric", "pdfsim", "hybrid"]
+    tiny = dict(
+        width=64, height=48, frames=4, warmup=1, seeds=[1], trace=16, vpls=4096,
+        groups=[group(["contact", "animated"], three, [("reuse", 1.0), ("reuse", 2.0)])],
+        scaling=dict(scene="contact", methods=["hybrid"], frames=3, warmup=1, vpls=4096,
+                     sizes=[(32, 24), (64, 48)], neighbors=[1, 2], vpl_counts=[4096], base=(64, 48)),
+        timing=dict(scene="contact", methods=["geometric", "hybrid"], rpps=[1.0], repeats=2, frames=4, warmup=1,
+                    vpls=4096))
+    quick = dict(
+        width=96, height=54, frames=12, warmup=2, seeds=[1], trace=128, vpls=None,
+        groups=[
+            group(["contact"], METHODS, VIS_ALL),
+            group(["contact"], ["geometric", "hybrid"], [("reuse", 1.0)], norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS),
+            group(["contact"], ["hybrid"], [("reuse", 1.0)], variants=["talk"]),
+            group(["animated"], METHODS, [("reuse", 1.0)]),
+            group(["animated"], ["pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda"]),
+            group(["glossy"], METHODS, [("reuse", 1.0)]),
+        ],
+        scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
+                     sizes=[(48, 27), (96, 54), (192, 108)], neighbors=[1, 2, 4, 8],
+                     vpl_counts=[1000, 100000, 1000000], base=(96, 54)),
+        timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None))
+    # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
+    # the hybrid's lobe count needs about N0 = 20 frames to lean on the PDF similarity.
+    study = dict(
+        width=128, height=72, frames=32, warmup=16, seeds=[1, 2], trace=512, vpls=None,
+        groups=[
+            group(["contact"], METHODS, VIS_ALL),
+            group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS,
+                  seeds=[1]),
+            group(["contact"], ["pdfsim", "hybrid"], [("reuse", 1.0)], variants=["talk", "n0-8", "hard", "independent"]),
+            group(["animated"], METHODS, [("reuse", 1.0)]),
+            group(["animated"], ["geometric", "hybrid"], [("adaptive", 1.0)]),
+            group(["animated"], ["pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk"]),
+            group(["glossy"], METHODS, [("reuse", 1.0)], seeds=[1]),
+        ],
+        scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
+                     sizes=[(80, 45), (160, 90), (320, 180)], neighbors=list(range(1, 9)),
+                     vpl_counts=[1000, 10000, 100000, 1000000], base=(160, 90)),
+        timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None))
+    # The whole cross product the issue names; hours on lavapipe (see --dry-run), minutes on a GPU.
+    full = dict(
+        width=160, height=90, frames=32, warmup=4, seeds=[1, 2, 3], trace=1024, vpls=None,
+        groups=[
+            group(SCENES, METHODS, VIS_ALL, norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS),
+            group(SCENES, METHODS, VIS_ALL, norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS, width=320, height=180),
+            group(SCENES, ["pdfsim", "hybrid"], VIS_ALL, variants=[v for v in VARIANTS if v != "default"]),
+        ],
+        scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
+                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbors=list(range(1, 9)),
+                     vpl_counts=[1000, 10000, 100000, 1000000], base=(640, 360)),
+        timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
+                    warmup=16, vpls=None))
+    return dict(tiny=tiny, quick=quick, study=study, full=full)
+
+
+MODES = _modes()
+
+
+def config_key(config):
+    """Stable hash of a configuration (a run when it holds the seed): the file name of its record."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _main_runs(spec, scenes, methods):
+    out = []
+    for g in spec["groups"]:
+        o = g["over"]
+        for scene, method, (vis, rpp), variant, norm, bc in itertools.product(
+                g["scenes"], g["methods"], g["vis"], g["variants"], g["norms"], g["bcs"]):
+            if variant not in VARIANTS or method not in VARIANTS[variant][1]:
+                continue
+            if bc == "ray_traced" and vis == "none":
+                continue  # the correction traces the visibility that --no-visibility-reuse already has
+            if scenes and scene not in scenes or methods and method not in methods:
+                continue
+            cfg = dict(part="main", scene=scene, method=method, variant=variant, visibility=vis, rpp=rpp,
+                       normalization=norm, bias_correction=bc, neighbors=o.get("neighbors", 4),
+                       vpls=o.get("vpls", spec["vpls"]), width=o.get("width", spec["width"]),
+                       height=o.get("height", spec["height"]), frames=o.get("frames", spec["frames"]),
+                       warmup=o.get("warmup", spec["warmup"]), trace=spec["trace"])
+            for seed in o.get("seeds", spec["seeds"]):
+                out.append(dict(cfg, seed=seed))
+    return out
+
+
+def _scaling_runs(spec, methods):
+    s = spec["scaling"]
+    base_w, base_h = s["base"]
+    points = [("size", w, h, 4, s["vpls"]) for w, h in s["sizes"]]
+    points += [("neighbors", base_w, base_h, k, s["vpls"]) for k in s["neighbors"]]
+    points += [("vpls", base_w, base_h, 4, v) for v in s["vpl_counts"]]
+    out = []
+    for method in s["methods"]:
+        if methods and method not in methods:
+            continue
+        for _, w, h, k, v in points:
+            out.append(dict(part="scaling", scene=s["scene"], method=method, variant="default", visibility="reuse",
+                            rpp=1.0, normalization="inv_m", bias_correction="off", neighbors=k, vpls=v, width=w,
+                            height=h, frames=s["frames"], warmup=s["warmup"], trace=0, seed=1))
+    return out
+
+
+def _timing_runs(spec, methods):
+    t = spec["timing"]
+    out = []
+    for rep_seed, rpp, method in itertools.product(range(1, t["repeats"] + 1), t["rpps"], t["methods"]):
+        if methods and method not in methods:
+            continue
+        out.append(dict(part="timing", scene=t["scene"], method=method, variant="default", visibility="reuse", rpp=rpp,
+                        normalization="inv_m", bias_correction="off", neighbors=4, vpls=t["vpls"], width=spec["width"],
+                        height=spec["height"], frames=t["frames"], warmup=t["warmup"], trace=0, seed=rep_seed))
+    return out
+
+
+def plan(mode, scenes=None, methods=None, scaling=True):
+    """The runs of a mode, deduplicated by key, in a stable order (main, timing, scaling)."""
+    spec = MODES[mode]
+    runs = _main_runs(spec, scenes, methods)
+    if scaling:
+        runs += _timing_runs(spec, methods) + _scaling_runs(spec, methods)
+    seen, out = set(), []
+    for r in runs:
+        k = config_key(r)
+        if k not in seen:
+            seen.add(k)
+            out.append(r)
+    return out
+
+
+def config_of(run):
+    """The configuration of a run: the run without its seed."""
+    return {k: v for k, v in run.items() if k != "seed"}
+
+
+def sample_args(run, reference_cache):
+    """The sample's command line for a run (without --out)."""
+    a = ["--scene", run["scene"], "--method", run["method"], "--normalization", run["normalization"],
+         "--bias-correction", run["bias_correction"], "--rpp", "%g" % run["rpp"],
+         "--neighbors", str(run["neighbors"]), "--width", str(run["width"]), "--height", str(run["height"]),
+         "--frames", str(run["frames"]), "--warmup", str(run["warmup"]), "--seed", str(run["seed"])]
+    if run["visibility"] == "adaptive":
+        a.append("--adaptive")
+    elif run["visibility"] == "none":
+        a.append("--no-visibility-reuse")
+    if run["vpls"] is not None:
+        a += ["--vpls", str(run["vpls"])]
+    if run["trace"]:
+        a += ["--trace-reference", str(run["trace"]), "--reference-cache", reference_cache]
+    return a + VARIANTS[run["variant"]][0]
+
+
+def describe(run):
+    vis = "rpp %g" % run["rpp"] if run["visibility"] == "reuse" else run["visibility"]
+    extra = "" if run["variant"] == "default" else " [%s]" % run["variant"]
+    if run["normalization"] != "inv_m" or run["bias_correction"] != "off":
+        extra += " %s/%s" % (run["normalization"], run["bias_correction"])
+    if run["part"] != "main":
+        extra += " k=%d vpls=%s" % (run["neighbors"], run["vpls"] or "scene")
+    return "%s%s %s %s%s %dx%d seed %d" % ("" if run["part"] == "main" else run["part"] + ": ", run["scene"], run["method"],
+                                         vis, extra, run["width"], run["height"], run["seed"])

@@ -1,0 +1,234 @@
+#!/usr/bin/python3
+"""sweep_targets.py - issue 7's targets, computed from the sweep's CSV rows (sweep_<mode>.csv and
+scaling_<mode>.csv), as a Markdown section: each target, its goal, the measured value, met or
+missed and by how much. Missing rows (a mode without that configuration) say "not in this sweep".
+
+"geometric" is always the geometric test with the defaults (1/M normalization, no bias correction,
+variant default); "best pdfsim mode" is the pdfsim row with the lowest value among every variant,
+normalization and bias correction the sweep ran for that scene and visibility mode.
+"""
+
+
+def _pick(rows, **kw):
+    return [r for r in rows if all(r.get(k) == v for k, v in kw.items())]
+
+
+def _default(rows, scene, method, rpp, visibility="reuse"):
+    got = _pick(rows, scene=scene, method=method, rpp=rpp, visibility=visibility, variant="default",
+                normalization="inv_m", bias_correction="off")
+    return got[0] if got else None
+
+
+def _mode_name(r):
+    return "%s, %s, %s" % (r["variant"], r["normalization"], r["bias_correction"])
+
+
+def _ratio(a, b):
+    return a / b if a is not None and b not in (None, 0) else None
+
+
+def _verdict(value, goal, smaller_is_better=True):
+    if value is None:
+        return "not in this sweep"
+    ok = value <= goal if smaller_is_better else value >= goal
+    if ok:
+        return "met"
+    return "missed by %.3g (%.0f %% over the goal)" % (value - goal, 100.0 * (value / goal - 1.0)) if goal else "missed"
+
+
+def _f(v, fmt="%.3f"):
+    return "-" if v is None else fmt % v
+
+
+def frame_time(rows, trows=()):
+    """Per scene and rpp: pdfsim/geometric and hybrid/geometric frame-time ratios (and the spatial
+    pass's), from the timing part when the sweep has one (interleaved repeats), else the main rows."""
+    src = [dict(r, variant="default", normalization="inv_m", bias_correction="off", visibility="reuse")
+           for r in trows] if trows else rows
+    out = []
+    for scene in sorted({r["scene"] for r in src}):
+        for rpp in sorted({r["rpp"] for r in _pick(src, scene=scene, visibility="reuse") if r.get("rpp") is not None}):
+            g = _default(src, scene, "geometric", rpp)
+            for m in ("pdfsim", "hybrid"):
+                x = _default(src, scene, m, rpp)
+                if g and x:
+                    out.append(dict(scene=scene, rpp=rpp, method=m, frame=_ratio(x["ms_frame"], g["ms_frame"]),
+                                    spatial=_ratio(x["ms_spatial"], g["ms_spatial"]), ms=x["ms_frame"],
+                                    frame_min=_ratio(x.get("ms_frame_min"), g.get("ms_frame_min")),
+                                    ms_geo=g["ms_frame"], repeats=x.get("seeds"), sd=x.get("ms_frame_seed_sd"),
+                                    source="timing part" if trows else "main part"))
+    return out
+
+
+def contact_quality(rows):
+    c = _pick(rows, scene="contact", visibility="reuse", rpp=1.0)
+    g = _default(rows, "contact", "geometric", 1.0)
+    res = {}
+    if not g:
+        return res
+    pd = [r for r in c if r["method"] == "pdfsim"]
+    hy = [r for r in c if r["method"] == "hybrid"]
+    if pd:
+        best = min(pd, key=lambda r: r["smape"])
+        res["pdfsim_image"] = (_ratio(best["smape"], g["smape"]), _mode_name(best), best["smape"], g["smape"])
+        inside = [r for r in pd if r["smape_contact"] is not None]
+        if inside and g["smape_contact"] is not None:
+            best = min(inside, key=lambda r: r["smape_contact"])
+            res["pdfsim_contact"] = (_ratio(best["smape_contact"], g["smape_contact"]), _mode_name(best),
+                                     best["smape_contact"], g["smape_contact"])
+    h = _default(rows, "contact", "hybrid", 1.0)
+    if h:
+        res["hybrid_image"] = (_ratio(h["smape"], g["smape"]), _mode_name(h), h["smape"], g["smape"])
+    if hy:
+        best = min(hy, key=lambda r: r["smape"])
+        res["hybrid_image_best"] = (_ratio(best["smape"], g["smape"]), _mode_name(best), best["smape"], g["smape"])
+    return res
+
+
+def contact_bias(rows):
+    g = _default(rows, "contact", "geometric", 2.0)
+    if not g or g["bias_contact"] is None:
+        return {}
+    res = {"geometric": g["bias_contact"]}
+    c = [r for r in _pick(rows, scene="contact", visibility="reuse", rpp=2.0) if r["bias_contact"] is not None]
+    for m in ("pdfsim", "hybrid"):
+        d = _default(rows, "contact", m, 2.0)
+        if d and d["bias_contact"] is not None:
+            res[m] = (abs(d["bias_contact"]) / abs(g["bias_contact"]) if g["bias_contact"] else None,
+                      _mode_name(d), d["bias_contact"])
+        ms = [r for r in c if r["method"] == m]
+        if ms:
+            best = min(ms, key=lambda r: abs(r["bias_contact"]))
+            res[m + "_best"] = (abs(best["bias_contact"]) / abs(g["bias_contact"]) if g["bias_contact"] else None,
+                                _mode_name(best), best["bias_contact"])
+    return res
+
+
+def hybrid_break_even(rows):
+    g2 = _default(rows, "contact", "geometric", 2.0)
+    if not g2:
+        return None, None, []
+    curve = []
+    for r in sorted(_pick(rows, scene="contact", method="hybrid", visibility="reuse", variant="default",
+                          normalization="inv_m", bias_correction="off"), key=lambda r: r["rpp"]):
+        curve.append((r["rpp"], r["smape"]))
+    reach = next((rpp for rpp, s in curve if s <= g2["smape"]), None)
+    return reach, g2["smape"], curve
+
+
+def _fit(xs, ys):
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    if sxx == 0:
+        return None, None, None
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    a = my - b * mx
+    ss = sum((y - my) ** 2 for y in ys)
+    r2 = 1.0 - sum((y - a - b * x) ** 2 for x, y in zip(xs, ys)) / ss if ss > 0 else 1.0
+    return a, b, r2
+
+
+def _min_or_median(r, name):
+    v = r.get(name + "_min")
+    return v if v is not None else r.get(name)
+
+
+def scaling(srows):
+    """Per method: spatial ms per pixel over sizes, linear fit of spatial ms over k, frame ms over
+    lights; all from the minimum over frames (ms_*_min; the median where a row has none): the
+    scaling runs are short and a loaded machine moves their medians more than the shape."""
+    out = []
+    base = {}
+    for m in sorted({r["method"] for r in srows}):
+        rs = _pick(srows, method=m)
+        if not rs:
+            continue
+        # The size series: k = 4 and the most common light count, over pixels.
+        ks = [r for r in rs if r["neighbors"] == 4]
+        vmode = max({r["vpls"] for r in ks}, key=lambda v: sum(1 for r in ks if r["vpls"] == v)) if ks else None
+        sizes = sorted([r for r in ks if r["vpls"] == vmode], key=lambda r: r["pixels"])
+        per_px = [(r["pixels"], _min_or_median(r, "ms_spatial") / r["pixels"] * 1e6,
+                   _min_or_median(r, "ms_frame") / r["pixels"] * 1e6) for r in sizes if r["ms_spatial"]]
+        base_px = max((r["pixels"] for r in rs), key=lambda p: sum(1 for r in rs if r["pixels"] == p))
+        kr = sorted({r["neighbors"]: r for r in rs if r["pixels"] == base_px and r["vpls"] == vmode}.values(),
+                    key=lambda r: r["neighbors"])
+        fit = _fit([r["neighbors"] for r in kr], [_min_or_median(r, "ms_spatial") for r in kr]) if len(kr) > 2 else (None, None, None)
+        vr = sorted([r for r in rs if r["pixels"] == base_px and r["neighbors"] == 4], key=lambda r: r["vpls"])
+        out.append(dict(method=m, per_px=per_px, k=[(r["neighbors"], _min_or_median(r, "ms_spatial")) for r in kr], fit=fit,
+                        vpls=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial")) for r in vr]))
+        base[m] = base_px
+    return out
+
+
+def markdown(rows, srows, trows=()):
+    L = ["# Issue 7 targets, measured in this sweep", "",
+         "Generated by scripts/sweep.py from the CSV next to this file; geometric = the geometric test with the",
+         "defaults (1/M, no bias correction); ratios are method / geometric at the same scene and rpp.", ""]
+    ft = frame_time(rows, trows)
+    L += ["## Frame time at equal rpp (goal: ratio <= 1.01; the talk: 7.72 / 7.52 = 1.027)", "",
+          "From the %s; ms/frame: median over the frames after warm-up of every repeat; sd: of the repeats' medians;" % (
+              ft[0]["source"] if ft else "-"),
+          "min ratio: of the fastest frames (the better estimate on a loaded CPU device); the verdict reads the median ratio.", "",
+          "| scene | rpp | method | repeats | ms/frame (sd) | geometric ms/frame | frame ratio | min ratio | spatial-pass ratio | verdict |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in ft:
+        L.append("| %s | %g | %s | %s | %s (%s) | %s | %s | %s | %s | %s |" % (
+            r["scene"], r["rpp"], r["method"], r["repeats"], _f(r["ms"], "%.2f"), _f(r["sd"], "%.2f"),
+            _f(r["ms_geo"], "%.2f"), _f(r["frame"]), _f(r["frame_min"]), _f(r["spatial"]), _verdict(r["frame"], 1.01)))
+    if not ft:
+        L.append("| not in this sweep | | | | | | | | | |")
+    q = contact_quality(rows)
+    L += ["", "## Contact scene, 1 rpp with visibility reuse", "",
+          "| target | goal | measured | mode | SMAPE (method / geometric) | verdict |", "|---|---|---|---|---|---|"]
+    for key, name, goal in (("pdfsim_image", "best pdfsim mode, SMAPE over the image", 0.55),
+                            ("pdfsim_contact", "best pdfsim mode, SMAPE inside the contact-shadow pixels", 0.25),
+                            ("hybrid_image", "hybrid (defaults), SMAPE over the image", 0.7),
+                            ("hybrid_image_best", "best hybrid mode, SMAPE over the image", 0.7)):
+        v = q.get(key)
+        if v:
+            L.append("| %s | <= %.2f x geometric | %.3f x | %s | %.4f / %.4f | %s |" % (
+                name, goal, v[0], v[1], v[2], v[3], _verdict(v[0], goal)))
+        else:
+            L.append("| %s | <= %.2f x geometric | - | - | - | not in this sweep |" % (name, goal))
+    b = contact_bias(rows)
+    L += ["", "## Darkening inside the contact shadows at 2 rpp (goal: |bias| <= 0.25 x geometric's)", ""]
+    if b:
+        L += ["geometric's bias_contact: %+.4f (sum(L - R) / sum(R) over the contact-shadow pixels)." % b["geometric"], "",
+              "| method | mode | bias_contact | abs / geometric's | verdict |", "|---|---|---|---|---|"]
+        for key in ("pdfsim", "pdfsim_best", "hybrid", "hybrid_best"):
+            if key in b:
+                v = b[key]
+                L.append("| %s | %s | %+.4f | %s | %s |" % (key.replace("_best", " (best mode)"), v[1], v[2], _f(v[0]),
+                                                          _verdict(v[0], 0.25)))
+    else:
+        L.append("not in this sweep")
+    reach, g2, curve = hybrid_break_even(rows)
+    L += ["", "## Smallest rpp at which the hybrid reaches geometric's SMAPE at 2 rpp (goal <= 1.25)", ""]
+    if g2 is None:
+        L.append("not in this sweep")
+    else:
+        L.append("geometric at 2 rpp: SMAPE %.4f; hybrid: %s." % (g2, ", ".join("%g rpp %.4f" % c for c in curve)))
+        L.append("")
+        L.append("Result: %s; %s." % ("%g rpp" % reach if reach is not None else "not reached at any rpp up to 2",
+                                      _verdict(reach, 1.25) if reach is not None else "missed"))
+    sc = scaling(srows)
+    L += ["", "## Scaling (timings only; goal: linear in pixels and neighbours, flat in light count)", "",
+          "Minimum ms over the frames after warm-up (see sweep_targets.scaling).", ""]
+    if not sc:
+        L.append("not in this sweep")
+    for s in sc:
+        if s["per_px"]:
+            L.append("- %s, spatial pass ns per pixel over %s: %s (frame: %s)" % (
+                s["method"], ", ".join("%d px" % p for p, _, _ in s["per_px"]),
+                ", ".join("%.1f" % v for _, v, _ in s["per_px"]), ", ".join("%.1f" % v for _, _, v in s["per_px"])))
+        if s["fit"][0] is not None:
+            L.append("- %s, spatial ms over k = %s: %s; least squares %.3f + %.3f k ms, R^2 = %.3f" % (
+                s["method"], ",".join(str(k) for k, _ in s["k"]), ", ".join("%.2f" % v for _, v in s["k"]),
+                s["fit"][0], s["fit"][1], s["fit"][2]))
+        if len(s["vpls"]) > 1:
+            lo, hi = s["vpls"][0], s["vpls"][-1]
+            L.append("- %s, frame ms over %s lights: %s (initial pass: %s); %d -> %d lights: x%.3f" % (
+                s["method"], ", ".join("%d" % v for v, _, _ in s["vpls"]), ", ".join("%.2f" % f for _, f, _ in s["vpls"]),
+                ", ".join("%.2f" % i for _, _, i in s["vpls"]), lo[0], hi[0], hi[1] / lo[1]))
+    return "\n".join(L) + "\n"

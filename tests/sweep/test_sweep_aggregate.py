@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""tests/sweep/test_sweep_aggregate.py - scripts/sweep_*.py on synthetic records (no GPU): the plan
+(keys, dedup, command lines), a run's summary over its trace (warm-up, empty masks, flicker,
+recover_frames), pooling over seeds (means, sd, pooled medians and quartiles of the milliseconds),
+the CSV round trip and the targets' arithmetic. Values are chosen so that each rule gives a
+different number than its obvious mistakes (mean over all frames, -1 averaged in, mean of medians).
+"""
+import math
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+import sweep_aggregate as agg  # noqa: E402
+import sweep_plan as plan  # noqa: E402
+import sweep_targets as targets  # noqa: E402
+
+
+def frame(f, smape, contact_pixels=10, bias_contact=-0.2, flicker=0.1, **kw):
+    fr = dict(frame=f, smape=smape, relmse=2 * smape, bias=-smape / 10, smape_contact=smape * 3,
+              bias_contact=bias_contact, contact_pixels=contact_pixels, smape_glossy=-1.0, bias_glossy=-1.0,
+              glossy_pixels=0, flicker=flicker if f > 0 else -1.0, smape_young=-1.0, young_pixels=0,
+              smape_changed=smape, bias_changed=0.0, changed_pixels=5, frame_ms=10.0)
+    fr.update(kw)
+    return fr
+
+
+def record(smapes, warmup=2, frame_ms=(10.0, 12.0), seed=1, **kw):
+    return dict(warmup=warmup, seed=seed, vpls=4096, device="fake", rpp_traced=1.0, seconds=1.0,
+                frame_ms=list(frame_ms), pass_ms={p: [1.0, 3.0] for p in plan.PASSES},
+                trace=dict(reference_samples=16, frames=[frame(f, s, **kw) for f, s in enumerate(smapes)],
+                           age=[dict(age=1, smape=0.5, bias=0.0, pixels=10), dict(age=2, smape=0.2, bias=0.0, pixels=30)]))
+
+
+def run(**kw):
+    r = dict(part="main", scene="contact", method="hybrid", variant="default", visibility="reuse", rpp=1.0,
+             normalization="inv_m", bias_correction="off", neighbors=4, vpls=None, width=8, height=8, frames=6,
+             warmup=2, trace=16, seed=1)
+    r.update(kw)
+    return r
+
+
+class PlanTest(unittest.TestCase):
+    def test_every_mode_builds_unique_runs(self):
+        for mode in plan.MODES:
+            runs = plan.plan(mode)
+            keys = [plan.config_key(r) for r in runs]
+            self.assertEqual(len(keys), len(set(keys)), mode)
+            self.assertTrue(any(r["part"] == "scaling" for r in runs), mode)
+            timing = [r for r in runs if r["part"] == "timing"]
+            self.assertEqual({r["method"] for r in timing} >= {"geometric", "hybrid"}, True, mode)
+            # interleaved: consecutive timing runs change the method, not the repeat
+            self.assertNotEqual(timing[0]["method"], timing[1]["method"], mode)
+
+    def test_quick_covers_the_issue(self):
+        runs = [r for r in plan.plan("quick") if r["part"] == "main"]
+        contact = [r for r in runs if r["scene"] == "contact"]
+        for m in plan.METHODS:
+            self.assertEqual({(r["visibility"], r["rpp"]) for r in contact if r["method"] == m and r["variant"] == "default"
+                              and r["normalization"] == "inv_m" and r["bias_correction"] == "off"}, set(plan.VIS_ALL), m)
+        self.assertTrue(any(r["scene"] == "animated" and r["variant"] == "no-lambda" for r in runs))
+
+    def test_key_ignores_dict_order_but_not_values(self):
+        a = run()
+        b = dict(reversed(list(a.items())))
+        self.assertEqual(plan.config_key(a), plan.config_key(b))
+        self.assertNotEqual(plan.config_key(a), plan.config_key(run(seed=2)))
+
+    def test_sample_args(self):
+        a = plan.sample_args(run(visibility="none", variant="no-lambda", rpp=1.25, vpls=1000), "/c")
+        self.assertIn("--no-visibility-reuse", a)
+        self.assertEqual(a[a.index("--moving-light-lambda") + 1], "0")
+        self.assertEqual(a[a.index("--rpp") + 1], "1.25")
+        self.assertEqual(a[a.index("--trace-reference") + 1], "16")
+        self.assertEqual(a[a.index("--vpls") + 1], "1000")
+        self.assertNotIn("--trace-reference", plan.sample_args(run(trace=0), "/c"))
+
+    def test_variants_only_with_their_methods(self):
+        for r in plan.plan("full"):
+            self.assertIn(r["method"], plan.VARIANTS[r["variant"]][1])
+
+
+class SummaryTest(unittest.TestCase):
+    def test_warmup_frames_left_out(self):
+        s = agg.run_summary(record([0.9, 0.7, 0.3, 0.2, 0.2, 0.1]))
+        self.assertAlmostEqual(s["smape"], 0.2)  # frames 2..5, not 0.4 over all six
+        self.assertAlmostEqual(s["relmse"], 0.4)
+        self.assertAlmostEqual(s["bias"], -0.02)
+
+    def test_empty_masks_and_flicker(self):
+        s = agg.run_summary(record([0.5, 0.5, 0.5, 0.5], warmup=0))
+        self.assertIsNone(s["smape_glossy"])  # -1 with no glossy pixels is not averaged in
+        self.assertIsNone(s["bias_glossy"])
+        self.assertAlmostEqual(s["flicker"], 0.1)  # frame 0's -1 left out
+        self.assertAlmostEqual(s["bias_contact"], -0.2)
+
+    def test_mask_empty_in_some_frames(self):
+        rec = record([0.5] * 4, warmup=0)
+        rec["trace"]["frames"][1].update(contact_pixels=0, bias_contact=-1.0)
+        self.assertAlmostEqual(agg.run_summary(rec)["bias_contact"], -0.2)
+
+    def test_recover_frames(self):
+        # steady = mean of the last 6/4 -> 1 frame = 0.2; first frame <= 0.22 is frame 3
+        self.assertEqual(agg.recover_frames([0.9, 0.5, 0.3, 0.21, 0.25, 0.2]), 3)
+        self.assertEqual(agg.recover_frames([0.2]), 0)
+
+    def test_record_without_trace_or_with_nan(self):
+        rec = record([0.5, 0.5])
+        del rec["trace"]
+        with self.assertRaises(agg.RecordError):
+            agg.run_summary(rec)
+        bad = record([0.5, float("nan"), 0.5], warmup=0)
+        with self.assertRaises(agg.RecordError):
+            agg.run_summary(bad)
+
+
+class PoolingTest(unittest.TestCase):
+    def test_seeds_pooled(self):
+        pairs = [(run(seed=1), record([0.4] * 4, warmup=0, frame_ms=(10.0, 10.0, 10.0))),
+                 (run(seed=2), record([0.2] * 4, warmup=0, frame_ms=(20.0,))),
+                 (run(seed=3), record([0.3] * 4, warmup=0, frame_ms=(30.0, 30.0)))]
+        rows = agg.config_rows(pairs)
+        self.assertEqual(len(rows), 1)
+        r = rows[0]
+        self.assertEqual(r["seeds"], 3)
+        self.assertAlmostEqual(r["smape"], 0.3)
+        self.assertAlmostEqual(r["smape_sd"], 0.1)
+        # pooled frames 10,10,10,20,30,30: median 15 (the mean of the seeds' medians would be 20)
+        self.assertAlmostEqual(r["ms_frame"], 15.0)
+        self.assertAlmostEqual(r["ms_frame_p25"], 10.0)
+        self.assertAlmostEqual(r["ms_frame_p75"], 27.5)
+        self.assertAlmostEqual(r["ms_frame_seed_sd"], 10.0)
+        self.assertAlmostEqual(r["ms_spatial"], 2.0)
+        self.assertIsNone(r["smape_glossy"])
+
+    def test_configurations_stay_apart(self):
+        pairs = [(run(seed=1), record([0.4] * 4)), (run(seed=1, rpp=2.0), record([0.2] * 4))]
+        self.assertEqual(len(agg.config_rows(pairs)), 2)
+
+    def test_series_and_age(self):
+        pairs = [(run(seed=1), record([0.4, 0.2], warmup=0)), (run(seed=2), record([0.2, 0.2], warmup=0))]
+        s = list(agg.series(pairs).values())[0]
+        self.assertAlmostEqual(s["frames"]["smape"][0], 0.3)
+        self.assertIsNone(s["frames"]["flicker"][0])
+        self.assertAlmostEqual(s["age"][0]["smape"], 0.5)
+        self.assertEqual(s["age"][1]["pixels"], 60)
+
+    def test_csv_round_trip(self):
+        rows = agg.config_rows([(run(method="none"), record([0.4] * 4))])
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "x.csv")
+            agg.write_csv(p, rows, agg.COLUMNS)
+            back = agg.read_csv(p)
+        self.assertEqual(back[0]["method"], "none")
+        self.assertEqual(back[0]["width"], 8)
+        self.assertIsNone(back[0]["smape_glossy"])
+        self.assertAlmostEqual(back[0]["smape"], 0.4)
+
+
+class TargetsTest(unittest.TestCase):
+    @staticmethod
+    def row(method, rpp, smape, ms=10.0, bias_contact=-0.2, smape_contact=0.5, **kw):
+        r = dict(scene="contact", method=method, variant="default", visibility="reuse", rpp=rpp,
+                 normalization="inv_m", bias_correction="off", smape=smape, ms_frame=ms, ms_spatial=ms / 2,
+                 bias_contact=bias_contact, smape_contact=smape_contact)
+        r.update(kw)
+        return r
+
+    def test_contact_targets(self):
+        R = self.row
+        rows = [R("geometric", 1.0, 0.4, smape_contact=0.8), R("geometric", 2.0, 0.3, bias_contact=-0.4),
+                R("pdfsim", 1.0, 0.3, ms=10.5, smape_contact=0.4),
+                R("pdfsim", 1.0, 0.2, smape_contact=0.3, normalization="pairwise"),
+                R("pdfsim", 2.0, 0.25, bias_contact=-0.08),
+                R("hybrid", 1.0, 0.35), R("hybrid", 1.25, 0.3), R("hybrid", 2.0, 0.2, bias_contact=-0.2)]
+        q = targets.contact_quality(rows)
+        self.assertAlmostEqual(q["pdfsim_image"][0], 0.5)  # the pairwise row is the best mode
+        self.assertIn("pairwise", q["pdfsim_image"][1])
+        self.assertAlmostEqual(q["pdfsim_contact"][0], 0.375)
+        self.assertAlmostEqual(q["hybrid_image"][0], 0.875)
+        b = targets.contact_bias(rows)
+        self.assertAlmostEqual(b["pdfsim"][0], 0.2)
+        self.assertAlmostEqual(b["hybrid"][0], 0.5)
+        reach, g2, _ = targets.hybrid_break_even(rows)
+        self.assertEqual(reach, 1.25)
+        ft = [r for r in targets.frame_time(rows) if r["method"] == "pdfsim" and r["rpp"] == 1.0]
+        self.assertAlmostEqual(ft[0]["frame"], 1.05)
+        md = targets.markdown(rows, [])
+        self.assertIn("missed by 0.04", md)  # 1.05 against 1.01
+        self.assertIn("| met |", md)
+
+    def test_frame_time_from_the_timing_part(self):
+        rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
+        trows = [dict(scene="contact", method="geometric", rpp=1.0, ms_frame=8.0, ms_spatial=4.0, seeds=4),
+                 dict(scene="contact", method="hybrid", rpp=1.0, ms_frame=8.4, ms_spatial=4.4, seeds=4)]
+        ft = targets.frame_time(rows, trows)
+        self.assertEqual(len(ft), 1)
+        self.assertAlmostEqual(ft[0]["frame"], 1.05)  # not 3.0 from the main rows
+        self.assertEqual(ft[0]["source"], "timing part")
+        self.assertAlmostEqual(targets.frame_time(rows)[0]["frame"], 3.0)
+
+    def test_verdict(self):
+        self.assertEqual(targets._verdict(0.5, 0.55), "met")
+        self.assertTrue(targets._verdict(0.66, 0.55).startswith("missed by 0.11"))
+        self.assertEqual(targets._verdict(None, 1.0), "not in this sweep")
+
+    def test_scaling_fit(self):
+        srows = [dict(method="hybrid", pixels=100, neighbors=k, vpls=10, ms_spatial=1.0 + 0.5 * k, ms_frame=5.0 + k,
+                      ms_initial=1.0) for k in (1, 2, 4, 8)]
+        s = targets.scaling(srows)[0]
+        self.assertAlmostEqual(s["fit"][1], 0.5)
+        self.assertAlmostEqual(s["fit"][2], 1.0)
+        self.assertTrue(math.isclose(s["per_px"][0][1], 3.0 / 100 * 1e6))
+
+
+if __name__ == "__main__":
+    unittest.main()
