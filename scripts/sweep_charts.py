@@ -239,6 +239,10 @@ def chart_pictures(pictures, base, rpp=1.0):
     scenes = [s for s in ("contact", "glossy") if s in have]
     methods = [m for m in sweep_plan.METHODS if any(m in have[s] for s in scenes)]
     if not scenes:
+        # The EXRs are not committed: a fresh checkout's --charts-only keeps the committed chart.
+        if all(os.path.exists("%s.%s" % (base, ext)) for ext in ("png", "svg")):
+            print("note: no picture EXRs under the sweep's pictures/; kept %s.png|svg as they are" % base)
+            return []
         fig, ax = plt.subplots(figsize=(5, 2))
         _empty(ax, "picture runs")
         return _save(fig, base)
