@@ -223,35 +223,18 @@ public:
     // initial pass's are all no_slot unless set_separate_initial_pass(true).
     PassSlots slots(Pass pass) const
     {
-        PassSlots s;
-        const std::uint32_t h = m_history_reservoir, t = 1u - m_history_reservoir;
-        const std::uint32_t lh = m_history_lobe, lc = 1u - m_history_lobe;
-        if (pass == Pass::initial)
-        {
-            if (m_separate_initial)
-            {
-                s.gbuffer_current = m_current_gbuffer;
-                s.initial_write = 0u;
-            }
-            return s;
-        }
-        s.gbuffer_current = m_current_gbuffer;
-        if (pass == Pass::temporal)
-        {
-            if (m_separate_initial) s.initial_read = 0u;
-            s.reservoir_read = h;
-            s.reservoir_write = t;
-            s.lobe_read = lh;
-            s.lobe_write = lc;
-            s.gbuffer_previous = 1u - m_current_gbuffer;
-            s.history_valid = m_history_valid;
-        }
-        else
-        {
-            s.reservoir_read = t;
-            s.reservoir_write = h;
-            s.lobe_read = m_spatial_lobes == SpatialLobes::previous_frame ? lh : lc;
-        }
+        PassSlots s = slots_of(pass, m_history_reservoir, m_history_lobe);
+        if (pass == Pass::temporal) s.history_valid = m_history_valid;
+        return s;
+    }
+    // The slots `pass` binds in every frame whose binding_set() is `set` (< binding_set_count),
+    // with this context's pass choices: what an engine writes into its pre-built descriptor set
+    // number `set` before the first frame (slots(pass) only describes the current frame).
+    // history_valid is this frame's, as in slots(pass).
+    PassSlots slots(Pass pass, std::uint32_t set) const
+    {
+        PassSlots s = slots_of(pass, (set / 2u) & 1u, set & 1u);
+        if (pass == Pass::temporal) s.history_valid = m_history_valid;
         return s;
     }
 
@@ -259,6 +242,12 @@ public:
     std::uint32_t final_reservoir_slot() const
     {
         return m_spatial_enabled ? m_history_reservoir : 1u - m_history_reservoir;
+    }
+    // The same for the frames whose binding_set() is `set` (as slots(pass, set)).
+    std::uint32_t final_reservoir_slot(std::uint32_t set) const
+    {
+        const std::uint32_t h = (set / 2u) & 1u;
+        return m_spatial_enabled ? h : 1u - h;
     }
 
     // Which of the binding_set_count slot patterns this frame uses: frames with the same value
@@ -272,7 +261,6 @@ public:
     {
         m_history_reservoir = final_reservoir_slot();
         m_history_lobe = 1u - m_history_lobe;
-        m_current_gbuffer = 1u - m_current_gbuffer;
         m_history_valid = true;
         ++m_frame_index;  // wraps at 2^32: the random streams only need it to change
     }
@@ -303,6 +291,39 @@ public:
     }
 
 private:
+    // The slots of `pass` for history reservoir slot h and history lobe slot lh. The G-buffer
+    // slot is the lobe slot's parity: both start at 0 and flip at every end_frame().
+    PassSlots slots_of(Pass pass, std::uint32_t h, std::uint32_t lh) const
+    {
+        PassSlots s;
+        const std::uint32_t t = 1u - h, lc = 1u - lh, g = lh;
+        if (pass == Pass::initial)
+        {
+            if (m_separate_initial)
+            {
+                s.gbuffer_current = g;
+                s.initial_write = 0u;
+            }
+            return s;
+        }
+        s.gbuffer_current = g;
+        if (pass == Pass::temporal)
+        {
+            if (m_separate_initial) s.initial_read = 0u;
+            s.reservoir_read = h;
+            s.reservoir_write = t;
+            s.lobe_read = lh;
+            s.lobe_write = lc;
+            s.gbuffer_previous = 1u - g;
+        }
+        else
+        {
+            s.reservoir_read = t;
+            s.reservoir_write = h;
+            s.lobe_read = m_spatial_lobes == SpatialLobes::previous_frame ? lh : lc;
+        }
+        return s;
+    }
     static std::size_t index(Pass pass) { return pass == Pass::spatial ? 1u : pass == Pass::initial ? 2u : 0u; }
     static std::uint32_t groups(std::uint32_t n, std::uint32_t local)
     {
@@ -320,8 +341,7 @@ private:
     SpatialLobes m_spatial_lobes = SpatialLobes::current_frame;
     bool m_history_valid = false;
     std::uint32_t m_history_reservoir = 0;  // h: the reservoir slot that holds the history
-    std::uint32_t m_history_lobe = 0;       // l: the lobe slot that holds the history
-    std::uint32_t m_current_gbuffer = 0;    // g: this frame's G-buffer slot
+    std::uint32_t m_history_lobe = 0;       // l: the lobe slot that holds the history; also g, this frame's G-buffer slot
 };
 
 }  // namespace pdfsim

@@ -372,6 +372,41 @@ TEST_CASE("host.frame_context: binding_set() and the pass choices determine ever
     for (bool b : sets_seen) CHECK(b);
 }
 
+TEST_CASE("host.frame_context: slots(pass, set) are the slots of every frame with that binding_set()", "[host]")
+{
+    // An engine writes its binding_set_count descriptor sets once, from slots(pass, set), before
+    // any frame has that set: they must be what slots(pass) says in each such frame, under every
+    // pass choice (the Vulkan sample binds nothing else).
+    std::mt19937 rng(0x5e7);
+    FrameContext ctx(16, 16);
+    int frames_checked = 0, mismatches = 0;
+    auto same = [](const PassSlots& a, const PassSlots& b) {
+        return a.reservoir_read == b.reservoir_read && a.reservoir_write == b.reservoir_write &&
+               a.lobe_read == b.lobe_read && a.lobe_write == b.lobe_write && a.gbuffer_current == b.gbuffer_current &&
+               a.gbuffer_previous == b.gbuffer_previous && a.initial_read == b.initial_read &&
+               a.initial_write == b.initial_write && a.history_valid == b.history_valid;
+    };
+    for (int f = 0; f < 400; ++f)
+    {
+        ctx.set_spatial_enabled(rng() % 3u != 0u);
+        ctx.set_spatial_lobes(rng() % 2u ? SpatialLobes::previous_frame : SpatialLobes::current_frame);
+        ctx.set_separate_initial_pass(rng() % 2u != 0u);
+        if (rng() % 17u == 0u) ctx.reset_history();
+        const std::uint32_t set = ctx.binding_set();
+        for (Pass pass : {Pass::initial, Pass::temporal, Pass::spatial}) mismatches += !same(ctx.slots(pass, set), ctx.slots(pass));
+        mismatches += ctx.final_reservoir_slot(set) != ctx.final_reservoir_slot();
+        // Another set binds other slots in at least one pass (else the sets would be pointless).
+        const std::uint32_t other = (set + 1u + rng() % (FrameContext::binding_set_count - 1u)) % FrameContext::binding_set_count;
+        bool differs = ctx.final_reservoir_slot(other) != ctx.final_reservoir_slot();
+        for (Pass pass : {Pass::temporal, Pass::spatial}) differs = differs || !same(ctx.slots(pass, other), ctx.slots(pass));
+        mismatches += !differs;
+        ++frames_checked;
+        ctx.end_frame();
+    }
+    CHECK(frames_checked == 400);
+    CHECK(mismatches == 0);
+}
+
 #ifdef PDFSIM_INTEGRATION_DOC
 namespace {
 std::string with_commas(std::size_t v)
