@@ -24,33 +24,66 @@ const char* pass_name(int pass) {
     return pass >= 0 && pass < kPassCount ? names[pass] : "?";
 }
 
-bool Renderer::is_ping_pong(uint32_t b) {
-    return (b >= VGB_B_GBUFFER && b < VGB_B_GBUFFER + VGB_GBUFFER_PLANES) || b == VGB_B_LOBES || b == VGB_B_RESERVOIRS;
+namespace {
+// The block of pdfsim parameters each of the sample's passes reads (VgbFrameConstants.params).
+// Shading takes the spatial pass's: it reads the final reservoirs and lobe states as the spatial
+// pass saw them (the lobe states' pack format depends on vmf_alpha). The G-buffer and reference
+// passes read no pdfsim parameter; they get the temporal block.
+Pass sdk_pass(int pass) {
+    if (pass == kPassInitial) return Pass::initial;
+    if (pass == kPassSpatial || pass == kPassShade) return Pass::spatial;
+    return Pass::temporal;
 }
+}  // namespace
 
 // ---- resources ----------------------------------------------------------------------------------
 
-Renderer::Renderer(Context& ctx, const RendererConfig& cfg) : ctx_(ctx), cfg_(cfg) {
+Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& frame) : ctx_(ctx), cfg_(cfg) {
     pixels_ = cfg.width * cfg.height;
     const VkDeviceSize px = pixels_;
-    // Per-pixel buffers (bytes per pixel in per_pixel_buffers()).
-    for (uint32_t p = 0; p < VGB_GBUFFER_PLANES; ++p) ensure_buffer(VGB_B_GBUFFER + p, px * 16);
-    ensure_buffer(VGB_B_INITIAL, px * sizeof(PdfsimPackedReservoir));
-    ensure_buffer(VGB_B_ESTIMATOR, px * 16);
-    ensure_buffer(VGB_B_TEMPORAL, px * sizeof(PdfsimPackedReservoir));
-    ensure_buffer(VGB_B_LOBES, px * sizeof(PdfsimPackedLobeState));
-    ensure_buffer(VGB_B_RESERVOIRS, px * sizeof(PdfsimPackedReservoir));
+    if (frame.width() != cfg.width || frame.height() != cfg.height)
+        throw VulkanError("the frame context's viewport differs from the renderer's");
+    // One descriptor set serves every pass of a frame, so the binding a pass writes must be the
+    // slot the next pass reads: the temporal output is the spatial input, and the spatial pass
+    // compares this frame's lobe states (SpatialLobes::current_frame).
+    for (uint32_t set = 0; set < FrameContext::binding_set_count; ++set) {
+        SetSlots& s = set_slots_[set];
+        s.initial = frame.slots(Pass::initial, set);
+        s.temporal = frame.slots(Pass::temporal, set);
+        s.spatial = frame.slots(Pass::spatial, set);
+        s.final_reservoir = frame.final_reservoir_slot(set);
+        if (!frame.separate_initial_pass() || !frame.spatial_enabled() || s.spatial.reservoir_read != s.temporal.reservoir_write ||
+            s.spatial.lobe_read != s.temporal.lobe_write || s.final_reservoir != s.spatial.reservoir_write)
+            throw VulkanError("the frame context's pass choices do not fit the sample's bindings (frame_constants.h)");
+    }
+    // pdfsim's slots, sized by the frame context (bytes per pixel in per_pixel_buffers()).
+    for (auto& g : gbuffers_)
+        for (uint32_t p = 0; p < VGB_GBUFFER_PLANES; ++p) g[p] = create_storage("G-buffer plane " + std::to_string(p), px * 16);
+    for (Buffer& r : reservoirs_) r = create_storage("reservoir slot", frame.reservoir_slot_bytes());
+    for (Buffer& l : lobes_) l = create_storage("lobe state slot", frame.lobe_slot_bytes());
+    initial_ = create_storage("initial slot (reservoirs)", px * sizeof(PdfsimPackedReservoir));
+    estimator_ = create_storage("initial slot (estimator samples)", px * FrameContext::estimator_sample_bytes);
     ensure_buffer(VGB_B_BEAUTY, px * 16);
     ensure_buffer(VGB_B_DEBUG, px * 16 * VGB_DEBUG_PLANES);
     ensure_buffer(VGB_B_REFERENCE, px * 32);
-    // The frame constants are written by the host before every submission.
-    buffers_[VGB_B_FRAME][0] = ctx_.create_buffer(sizeof(VgbFrameConstants), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    // The frame constants are written by the host before every submission: one block per pass
+    // (each with its FrameContext::params), bound at a dynamic offset.
+    const VkDeviceSize align = std::max<VkDeviceSize>(1, ctx_.props.limits.minStorageBufferOffsetAlignment);
+    constants_stride_ = (sizeof(VgbFrameConstants) + align - 1) / align * align;
+    buffers_[VGB_B_FRAME] = ctx_.create_buffer(kPassCount * constants_stride_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     // History starts empty: zero reservoirs and lobe states unpack as "no sample" (reservoir.h,
     // direction_estimator.h), and the first frame has no valid history anyway.
     VkCommandBuffer cmd = ctx_.begin_commands();
-    for (uint32_t b = 0; b < VGB_BINDING_COUNT; ++b)
-        for (Buffer& buf : buffers_[b])
-            if (buf.buffer && !buf.mapped) vkCmdFillBuffer(cmd, buf.buffer, 0, VK_WHOLE_SIZE, 0);
+    auto zero = [&](const Buffer& b) {
+        if (b.buffer && !b.mapped) vkCmdFillBuffer(cmd, b.buffer, 0, VK_WHOLE_SIZE, 0);
+    };
+    for (const Buffer& b : buffers_) zero(b);
+    for (const auto& g : gbuffers_)
+        for (const Buffer& b : g) zero(b);
+    for (const Buffer& b : reservoirs_) zero(b);
+    for (const Buffer& b : lobes_) zero(b);
+    zero(initial_);
+    zero(estimator_);
     ctx_.submit_and_wait(cmd);
 
     for (Image& t : gbuffer_targets_)
@@ -59,11 +92,12 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg) : ctx_(ctx), cfg_(cf
     depth_ = ctx_.create_image(cfg.width, cfg.height, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                VK_IMAGE_ASPECT_DEPTH_BIT);
 
-    // ---- one descriptor set layout for every pass; two sets (the ping-pong halves swapped) ----
+    // ---- one descriptor set layout for every pass; one set per FrameContext binding set ----
+    // The frame constants are a dynamic storage buffer (each pass binds its own block).
     std::vector<VkDescriptorSetLayoutBinding> bindings(VGB_BINDING_COUNT);
     for (uint32_t b = 0; b < VGB_BINDING_COUNT; ++b)
-        bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT |
-                                                                  VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+        bindings[b] = {b, b == VGB_B_FRAME ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                       VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
     VkDescriptorSetLayoutCreateInfo lci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     lci.bindingCount = VGB_BINDING_COUNT;
     lci.pBindings = bindings.data();
@@ -72,16 +106,19 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg) : ctx_(ctx), cfg_(cf
     plci.setLayoutCount = 1;
     plci.pSetLayouts = &set_layout_;
     VGB_VK(vkCreatePipelineLayout(ctx_.device, &plci, nullptr, &pipeline_layout_));
-    VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * VGB_BINDING_COUNT};
+    constexpr uint32_t kSets = FrameContext::binding_set_count;
+    VkDescriptorPoolSize ps[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSets * (VGB_BINDING_COUNT - 1)},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, kSets}};
     VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    dpci.maxSets = 2;
-    dpci.poolSizeCount = 1;
-    dpci.pPoolSizes = &ps;
+    dpci.maxSets = kSets;
+    dpci.poolSizeCount = 2;
+    dpci.pPoolSizes = ps;
     VGB_VK(vkCreateDescriptorPool(ctx_.device, &dpci, nullptr, &pool_));
-    std::array<VkDescriptorSetLayout, 2> layouts{set_layout_, set_layout_};
+    std::array<VkDescriptorSetLayout, kSets> layouts;
+    layouts.fill(set_layout_);
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     ai.descriptorPool = pool_;
-    ai.descriptorSetCount = 2;
+    ai.descriptorSetCount = kSets;
     ai.pSetLayouts = layouts.data();
     VGB_VK(vkAllocateDescriptorSets(ctx_.device, &ai, sets_.data()));
 
@@ -106,29 +143,34 @@ Renderer::~Renderer() {
     vkDestroyDescriptorSetLayout(ctx_.device, set_layout_, nullptr);
     for (Image& t : gbuffer_targets_) ctx_.destroy(t);
     ctx_.destroy(depth_);
-    for (auto& pair : buffers_)
-        for (Buffer& b : pair) ctx_.destroy(b);
+    for (Buffer& b : buffers_) ctx_.destroy(b);
+    for (auto& g : gbuffers_)
+        for (Buffer& b : g) ctx_.destroy(b);
+    for (Buffer& b : reservoirs_) ctx_.destroy(b);
+    for (Buffer& b : lobes_) ctx_.destroy(b);
+    ctx_.destroy(initial_);
+    ctx_.destroy(estimator_);
+}
+
+Buffer Renderer::create_storage(const std::string& what, VkDeviceSize bytes) {
+    // Every binding covers its whole buffer, which the device must be able to address.
+    if (bytes > ctx_.props.limits.maxStorageBufferRange)
+        throw VulkanError(what + " needs " + std::to_string(bytes) + " bytes, more than this device's maxStorageBufferRange (" +
+                          std::to_string(ctx_.props.limits.maxStorageBufferRange) + "): use a smaller --width/--height or --vpls");
+    sets_dirty_ = true;
+    return ctx_.create_buffer(bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
 }
 
 void Renderer::ensure_buffer(uint32_t binding, VkDeviceSize bytes) {
-    // Every binding covers its whole buffer, which the device must be able to address.
-    if (bytes > ctx_.props.limits.maxStorageBufferRange)
-        throw VulkanError("buffer for binding " + std::to_string(binding) + " needs " + std::to_string(bytes) +
-                          " bytes, more than this device's maxStorageBufferRange (" +
-                          std::to_string(ctx_.props.limits.maxStorageBufferRange) + "): use a smaller --width/--height or --vpls");
-    const int halves = is_ping_pong(binding) ? 2 : 1;
-    for (int h = 0; h < halves; ++h) {
-        Buffer& b = buffers_[binding][h];
-        if (b.buffer && b.size >= bytes) continue;
-        ctx_.destroy(b);
-        b = ctx_.create_buffer(bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
-        sets_dirty_ = true;
-    }
+    Buffer& b = buffers_[binding];
+    if (b.buffer && b.size >= bytes) return;
+    ctx_.destroy(b);
+    b = create_storage("buffer for binding " + std::to_string(binding), bytes);
 }
 
 void Renderer::fill(uint32_t binding, const void* data, VkDeviceSize bytes) {
     ensure_buffer(binding, std::max<VkDeviceSize>(bytes, 16));
-    ctx_.upload(buffers_[binding][0], data, bytes);
+    ctx_.upload(buffers_[binding], data, bytes);
 }
 
 void Renderer::upload_static(const SceneStaticData& s) {
@@ -146,25 +188,42 @@ void Renderer::upload_frame(const SceneFrameData& f) {
     fill(VGB_B_LIGHTS, f.lights.data(), f.lights.size() * sizeof(SceneRectLight));
 }
 
+// The buffer that descriptor set `set` binds at `binding`: for pdfsim's buffers the slot that
+// FrameContext::slots(pass, set) names (each binding is read or written by one pass, or the same
+// slot for the passes that share it, see the constructor).
+const Buffer& Renderer::bound(uint32_t set, uint32_t binding) const {
+    const SetSlots& s = set_slots_[set];
+    if (binding >= VGB_B_GBUFFER && binding < VGB_B_GBUFFER + VGB_GBUFFER_PLANES)
+        return gbuffers_[s.temporal.gbuffer_current][binding - VGB_B_GBUFFER];
+    if (binding >= VGB_B_GBUFFER_PREV && binding < VGB_B_GBUFFER_PREV + VGB_GBUFFER_PLANES)
+        return gbuffers_[s.temporal.gbuffer_previous][binding - VGB_B_GBUFFER_PREV];
+    switch (binding) {
+    case VGB_B_INITIAL: return initial_;      // the one initial slot (s.initial.initial_write)
+    case VGB_B_ESTIMATOR: return estimator_;  // its estimator samples
+    case VGB_B_TEMPORAL: return reservoirs_[s.temporal.reservoir_write];
+    case VGB_B_LOBES: return lobes_[s.temporal.lobe_write];
+    case VGB_B_LOBES_PREV: return lobes_[s.temporal.lobe_read];
+    case VGB_B_RESERVOIRS: return reservoirs_[s.final_reservoir];  // the spatial output, shaded
+    case VGB_B_RESERVOIRS_PREV: return reservoirs_[s.temporal.reservoir_read];
+    default: return buffers_[binding];
+    }
+}
+
 void Renderer::update_sets() {
     if (!sets_dirty_) return;
-    for (uint32_t half = 0; half < 2; ++half) {
+    for (uint32_t b = VGB_B_VERTICES; b <= VGB_B_ALIAS; ++b)
+        if (!buffers_[b].buffer) ensure_buffer(b, 16);  // scene arrays not uploaded yet
+    for (uint32_t set = 0; set < FrameContext::binding_set_count; ++set) {
         std::array<VkDescriptorBufferInfo, VGB_BINDING_COUNT> infos{};
         std::array<VkWriteDescriptorSet, VGB_BINDING_COUNT> writes{};
         for (uint32_t b = 0; b < VGB_BINDING_COUNT; ++b) {
-            // Set `half` sees half `half` as the current frame and the other as the previous one.
-            uint32_t src = b, h = 0;
-            if (is_ping_pong(b)) h = half;
-            if (b >= VGB_B_GBUFFER_PREV && b < VGB_B_GBUFFER_PREV + VGB_GBUFFER_PLANES) src = b - VGB_B_GBUFFER_PREV + VGB_B_GBUFFER, h = 1 - half;
-            if (b == VGB_B_LOBES_PREV) src = VGB_B_LOBES, h = 1 - half;
-            if (b == VGB_B_RESERVOIRS_PREV) src = VGB_B_RESERVOIRS, h = 1 - half;
-            if (!buffers_[src][h].buffer) ensure_buffer(src, 16);  // scene arrays not uploaded yet
-            infos[b] = {buffers_[src][h].buffer, 0, VK_WHOLE_SIZE};
+            const bool dynamic = b == VGB_B_FRAME;  // one pass's block: range one block
+            infos[b] = {bound(set, b).buffer, 0, dynamic ? VkDeviceSize(sizeof(VgbFrameConstants)) : VK_WHOLE_SIZE};
             writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-            writes[b].dstSet = sets_[half];
+            writes[b].dstSet = sets_[set];
             writes[b].dstBinding = b;
             writes[b].descriptorCount = 1;
-            writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            writes[b].descriptorType = dynamic ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             writes[b].pBufferInfo = &infos[b];
         }
         vkUpdateDescriptorSets(ctx_.device, VGB_BINDING_COUNT, writes.data(), 0, nullptr);
@@ -273,8 +332,21 @@ void Renderer::barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFl
     vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
-void Renderer::begin_frame(VkCommandBuffer cmd, const VgbFrameConstants& c) {
-    std::memcpy(buffers_[VGB_B_FRAME][0].mapped, &c, sizeof(c));  // visible to the submission (host-coherent)
+// Binds this frame's descriptor set with `pass`'s block of frame constants.
+void Renderer::bind(VkCommandBuffer cmd, VkPipelineBindPoint point, PassId pass) {
+    const uint32_t offset = static_cast<uint32_t>(pass * constants_stride_);
+    vkCmdBindDescriptorSets(cmd, point, pipeline_layout_, 0, 1, &sets_[last_set_], 1, &offset);
+}
+
+void Renderer::begin_frame(VkCommandBuffer cmd, const VgbFrameConstants& c, const FrameContext& frame) {
+    last_set_ = frame.binding_set();
+    // Every pass's block: the frame's constants with that pass's parameters (frame index and
+    // viewport included), visible to the submission (host-coherent).
+    for (int pass = 0; pass < kPassCount; ++pass) {
+        VgbFrameConstants k = c;
+        k.params = frame.params(sdk_pass(pass));
+        std::memcpy(static_cast<char*>(buffers_[VGB_B_FRAME].mapped) + pass * constants_stride_, &k, sizeof(k));
+    }
     update_sets();
     if (queries_) vkCmdResetQueryPool(cmd, queries_, 0, 2 * kPassCount);
     // Whatever the last submission did to any buffer is finished before this one touches it.
@@ -282,7 +354,7 @@ void Renderer::begin_frame(VkCommandBuffer cmd, const VgbFrameConstants& c) {
             VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT);
 }
 
-void Renderer::record_gbuffer(VkCommandBuffer cmd, uint32_t half) {
+void Renderer::record_gbuffer(VkCommandBuffer cmd) {
     if (queries_) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 2 * kPassGbuffer);
     // Targets: UNDEFINED -> attachment (their old contents are not needed: every pixel is cleared).
     std::array<VkImageMemoryBarrier, VGB_GBUFFER_PLANES + 1> to_attachment{};
@@ -326,11 +398,11 @@ void Renderer::record_gbuffer(VkCommandBuffer cmd, uint32_t half) {
     ri.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &ri);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, raster_);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 1, &sets_[half], 0, nullptr);
+    bind(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, kPassGbuffer);
     vkCmdDraw(cmd, 3 * triangle_count_, 1, 0, 0);  // the vertex shader pulls triangle gl_VertexIndex / 3
     vkCmdEndRendering(cmd);
 
-    // Targets -> transfer source, then each into its plane buffer of this frame's G-buffer.
+    // Targets -> transfer source, then each into its plane buffer of this frame's G-buffer slot.
     std::array<VkImageMemoryBarrier, VGB_GBUFFER_PLANES> to_copy{};
     for (uint32_t i = 0; i < VGB_GBUFFER_PLANES; ++i) {
         to_copy[i] = to_attachment[i];
@@ -346,17 +418,17 @@ void Renderer::record_gbuffer(VkCommandBuffer cmd, uint32_t half) {
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {cfg_.width, cfg_.height, 1};
         vkCmdCopyImageToBuffer(cmd, gbuffer_targets_[i].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               buffers_[VGB_B_GBUFFER + i][half].buffer, 1, &region);
+                               bound(last_set_, VGB_B_GBUFFER + i).buffer, 1, &region);
     }
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT);
     if (queries_) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 2 * kPassGbuffer + 1);
 }
 
-void Renderer::dispatch(VkCommandBuffer cmd, PassId pass, uint32_t half) {
+void Renderer::dispatch(VkCommandBuffer cmd, PassId pass) {
     if (queries_) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 2 * pass);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_[pass]);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &sets_[half], 0, nullptr);
+    bind(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass);
     vkCmdDispatch(cmd, (cfg_.width + kGroup - 1) / kGroup, (cfg_.height + kGroup - 1) / kGroup, 1);
     // The next pass reads what this one wrote (and may overwrite what it read).
     barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -377,24 +449,23 @@ void Renderer::finish(VkCommandBuffer cmd, const std::vector<PassId>& passes) {
     }
 }
 
-void Renderer::render(const VgbFrameConstants& c, uint32_t frame, bool restir) {
-    const uint32_t half = frame & 1u;
+void Renderer::render(const VgbFrameConstants& c, const FrameContext& frame, bool restir) {
     VkCommandBuffer cmd = ctx_.begin_commands();
-    begin_frame(cmd, c);
-    record_gbuffer(cmd, half);
+    begin_frame(cmd, c, frame);
+    record_gbuffer(cmd);
     std::vector<PassId> passes{kPassGbuffer};
     if (restir)
         for (PassId p : {kPassInitial, kPassTemporal, kPassSpatial, kPassShade}) {
-            dispatch(cmd, p, half);
+            dispatch(cmd, p);
             passes.push_back(p);
         }
     finish(cmd, passes);
 }
 
-void Renderer::reference(const VgbFrameConstants& c, uint32_t frame) {
+void Renderer::reference(const VgbFrameConstants& c, const FrameContext& frame) {
     VkCommandBuffer cmd = ctx_.begin_commands();
-    begin_frame(cmd, c);
-    dispatch(cmd, kPassReference, frame & 1u);
+    begin_frame(cmd, c, frame);
+    dispatch(cmd, kPassReference);
     finish(cmd, {kPassReference});
 }
 
@@ -402,27 +473,26 @@ void Renderer::clear_reference() {
     VkCommandBuffer cmd = ctx_.begin_commands();
     barrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
             VK_ACCESS_TRANSFER_WRITE_BIT);
-    vkCmdFillBuffer(cmd, buffers_[VGB_B_REFERENCE][0].buffer, 0, VK_WHOLE_SIZE, 0);
+    vkCmdFillBuffer(cmd, buffers_[VGB_B_REFERENCE].buffer, 0, VK_WHOLE_SIZE, 0);
     ctx_.submit_and_wait(cmd);
 }
 
-std::vector<float> Renderer::read_floats(uint32_t binding, uint32_t frame) {
-    const Buffer& b = buffers_[binding][is_ping_pong(binding) ? (frame & 1u) : 0];
+std::vector<float> Renderer::read_floats(uint32_t binding) {
+    const Buffer& b = bound(last_set_, binding);
     std::vector<float> v(b.size / sizeof(float));
     ctx_.download(b, v.data(), b.size);
     return v;
 }
 
+// What the constructor allocated (pdfsim's slots in the sizes FrameContext gave), per pixel.
 std::vector<BufferInfo> Renderer::per_pixel_buffers() const {
-    const double lobe = sizeof(PdfsimPackedLobeState), res = sizeof(PdfsimPackedReservoir);
+    const double px = pixels_;
     return {
         {"G-buffer targets (5 x RGBA32F + D32, transient)", 5 * 16 + 4},
-        {"G-buffer copies (current + previous, 5 x float4)", 2 * 16 * VGB_GBUFFER_PLANES},
-        {"initial reservoirs", res},
-        {"estimator samples (float4)", 16},
-        {"temporal reservoirs", res},
-        {"lobe states (current + previous)", 2 * lobe},
-        {"final reservoirs (current + previous)", 2 * res},
+        {"G-buffer slots (current + previous, 5 x float4)", 2 * 16 * VGB_GBUFFER_PLANES},
+        {"initial slot (reservoir + estimator sample)", double(initial_.size + estimator_.size) / px},
+        {"reservoir slots (temporal output, final + history)", double(reservoirs_[0].size + reservoirs_[1].size) / px},
+        {"lobe state slots (current + previous)", double(lobes_[0].size + lobes_[1].size) / px},
         {"beauty (float4)", 16},
         {"debug views (" + std::to_string(VGB_DEBUG_PLANES) + " x float4)", 16 * VGB_DEBUG_PLANES},
         {"reference sums (2 x float4)", 32},

@@ -3,16 +3,21 @@
 //
 // Pass order of a frame (renderer.cpp records it in this order, one command buffer):
 //   gbuffer    raster the scene into 5 RGBA32F targets + depth, copy them into this frame's
-//              G-buffer storage buffer (the previous frame's stays in the other half)
+//              G-buffer slot (the previous frame's stays in the other slot)
 //   initial    pdfsim_initial_sampling: RIS over M candidates, visibility reuse
 //   temporal   pdfsim_temporal_resampling with the history at the reprojected pixel
 //   spatial    pdfsim_spatial_resampling over k neighbours (the heuristic under test)
 //   shade      radiance of the final reservoir, the final shadow ray (--rpp), debug views
 // --reference replaces initial..shade by one pass that accumulates independent light samples.
+// Which slot of pdfsim's ping-pong buffers each binding sees, and the parameter block of each
+// pass, come from pdfsim::FrameContext (include/pdfsim/frame_context.hpp): the host's only frame
+// bookkeeping is run.cpp's ctx.end_frame().
 #pragma once
 
+#include "gbuffer_layout.h"
 #include "vk_context.hpp"
 
+#include <pdfsim/frame_context.hpp>
 #include <pdfsim/pdfsim.hpp>
 
 #include <array>
@@ -44,9 +49,18 @@ struct BufferInfo {
     double bytes_per_pixel;
 };
 
+// The slots one of pdfsim::FrameContext's binding sets binds (FrameContext::slots(pass, set)):
+// the sample's descriptor set number `set` serves every pass of those frames.
+struct SetSlots {
+    PassSlots initial, temporal, spatial;
+    uint32_t final_reservoir = 0;  // what shading reads
+};
+
 class Renderer {
 public:
-    Renderer(Context& ctx, const RendererConfig& cfg);
+    // `frame` (its viewport and pass choices, before the first frame) sizes pdfsim's slots and
+    // says which slots each of its FrameContext::binding_set_count descriptor sets binds.
+    Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& frame);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -54,19 +68,20 @@ public:
     void upload_static(const SceneStaticData& s);
     void upload_frame(const SceneFrameData& f);
 
-    // Records, submits and waits for one frame. `frame` picks the ping-pong half (frame & 1).
+    // Records, submits and waits for one frame: `frame` gives the descriptor set
+    // (frame.binding_set()) and each pass's parameter block (frame.params(pass)).
     // restir = false renders only the G-buffer (the reference mode then calls reference()).
-    void render(const VgbFrameConstants& c, uint32_t frame, bool restir);
-    // One reference dispatch (c.reference.x/y: sample range) at the G-buffer of render(frame).
-    void reference(const VgbFrameConstants& c, uint32_t frame);
+    void render(const VgbFrameConstants& c, const FrameContext& frame, bool restir);
+    // One reference dispatch (c.reference.x/y: sample range) at the G-buffer of the last render().
+    void reference(const VgbFrameConstants& c, const FrameContext& frame);
     // Zeroes the reference sums.
     void clear_reference();
 
     // GPU milliseconds of each pass in the last submission (-1: not run or no timestamps).
     std::array<double, kPassCount> pass_ms{};
 
-    // Device-to-host copies of whole buffers (binding = VGB_B_*; ping-pong ones: frame's half).
-    std::vector<float> read_floats(uint32_t binding, uint32_t frame);
+    // Device-to-host copy of the whole buffer at `binding` (VGB_B_*) in the last submission's set.
+    std::vector<float> read_floats(uint32_t binding);
 
     std::vector<BufferInfo> per_pixel_buffers() const;
 
@@ -75,32 +90,43 @@ private:
     RendererConfig cfg_;
     uint32_t pixels_ = 0;
 
-    // Buffers by binding; ping-pong pairs hold both halves in [0] and [1].
-    std::array<std::array<Buffer, 2>, VGB_BINDING_COUNT> buffers_{};
-    std::array<Image, 5> gbuffer_targets_{};
+    // The bindings with one buffer (scene arrays, outputs, frame constants), by binding.
+    std::array<Buffer, VGB_BINDING_COUNT> buffers_{};
+    // pdfsim's slots (FrameContext): reservoirs R[0..1], lobe states L[0..1], G-buffers G[0..1]
+    // (one buffer per plane) and the initial slot (reservoir + estimator sample).
+    std::array<Buffer, FrameContext::reservoir_slot_count> reservoirs_{};
+    std::array<Buffer, FrameContext::lobe_slot_count> lobes_{};
+    std::array<std::array<Buffer, VGB_GBUFFER_PLANES>, FrameContext::gbuffer_slot_count> gbuffers_{};
+    Buffer initial_{}, estimator_{};
+    std::array<Image, VGB_GBUFFER_PLANES> gbuffer_targets_{};
     Image depth_{};
 
     VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
     VkDescriptorPool pool_ = VK_NULL_HANDLE;
-    std::array<VkDescriptorSet, 2> sets_{};
+    std::array<VkDescriptorSet, FrameContext::binding_set_count> sets_{};
+    std::array<SetSlots, FrameContext::binding_set_count> set_slots_{};
+    uint32_t last_set_ = 0;  // the set of the last render() (read_floats, reference)
     bool sets_dirty_ = true;
+    VkDeviceSize constants_stride_ = 0;  // VGB_B_FRAME holds one VgbFrameConstants per pass, this far apart
     VkPipeline raster_ = VK_NULL_HANDLE;
     std::array<VkPipeline, kPassCount> compute_{};
     VkQueryPool queries_ = VK_NULL_HANDLE;
     uint32_t triangle_count_ = 0;
 
-    static bool is_ping_pong(uint32_t binding);
+    Buffer create_storage(const std::string& what, VkDeviceSize bytes);
     void ensure_buffer(uint32_t binding, VkDeviceSize bytes);
     void fill(uint32_t binding, const void* data, VkDeviceSize bytes);
+    const Buffer& bound(uint32_t set, uint32_t binding) const;
     void update_sets();
     VkShaderModule load_module(const std::string& name);
     void create_pipelines();
     void barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags src_access, VkPipelineStageFlags dst,
                  VkAccessFlags dst_access);
-    void record_gbuffer(VkCommandBuffer cmd, uint32_t half);
-    void dispatch(VkCommandBuffer cmd, PassId pass, uint32_t half);
-    void begin_frame(VkCommandBuffer cmd, const VgbFrameConstants& c);
+    void bind(VkCommandBuffer cmd, VkPipelineBindPoint point, PassId pass);
+    void record_gbuffer(VkCommandBuffer cmd);
+    void dispatch(VkCommandBuffer cmd, PassId pass);
+    void begin_frame(VkCommandBuffer cmd, const VgbFrameConstants& c, const FrameContext& frame);
     void finish(VkCommandBuffer cmd, const std::vector<PassId>& passes);
 };
 

@@ -147,8 +147,6 @@ int run(const Options& o) {
     params.spatial_radius = o.radius;
     // --no-visibility-reuse puts visibility into every target (sample_bridge.h) instead.
     params.visibility_reuse = o.visibility_reuse ? 1u : 0u;
-    params.viewport_width = o.width;
-    params.viewport_height = o.height;
     // Variant knobs (cli.hpp): only the ones given change the defaults.
     if (o.hybrid_count) params.hybrid_count = *o.hybrid_count == "reservoir" ? PDFSIM_HYBRID_COUNT_RESERVOIR : PDFSIM_HYBRID_COUNT_LOBE;
     if (o.n0) params.hybrid_count_scale = *o.n0;
@@ -160,14 +158,21 @@ int run(const Options& o) {
     if (o.acceptance) params.acceptance = *o.acceptance == "hard" ? PDFSIM_ACCEPTANCE_HARD : PDFSIM_ACCEPTANCE_SOFT;
     if (o.estimator_sample)
         params.estimator_sample = *o.estimator_sample == "independent" ? PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT : PDFSIM_ESTIMATOR_SAMPLE_SHARED;
-    const std::string bad = pdfsim::validate_params(params);
+    // The frame context (include/pdfsim/frame_context.hpp) keeps the frame index, the viewport,
+    // the slot each pass binds and each pass's parameter block (here the same block for every
+    // pass). frame_index seeds the SDK's random streams: it starts at seed * 0x9E3779B9, so the
+    // seed moves every run to another stream, and advances by one per frame (end_frame()).
+    FrameContext frame(o.width, o.height, params, o.seed * 0x9E3779B9u);
+    frame.set_separate_initial_pass(true);  // the sample's initial pass stores its result (VGB_B_INITIAL, _ESTIMATOR)
+    const std::string bad = frame.validate();
     if (!bad.empty()) throw UsageError("parameters: " + bad);
 
     // ---- Vulkan -----------------------------------------------------------------------------------
     Context ctx(ContextOptions{o.validate, o.device});
     std::printf("device: %s (driver %s), shaders: %s\n", ctx.props.deviceName, ctx.driver.c_str(), o.shader_lang.c_str());
     // SPIR-V file names: spirv/<pass>.glsl.spv, .hlsl.spv (glslang) and .hlsl.dxc-hv2021.spv (DXC).
-    Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang == "dxc" ? "hlsl.dxc-hv2021" : o.shader_lang});
+    Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang == "dxc" ? "hlsl.dxc-hv2021" : o.shader_lang},
+                      frame);
     renderer.upload_static(static_data);
 
     VgbFrameConstants c{};
@@ -178,12 +183,12 @@ int run(const Options& o) {
 
     // ---- error trace: a reference at every frame's primary hits (trace_metrics.hpp) ---------------
     const uint32_t pixels = o.width * o.height;
-    // Renders samples 0 .. samples - 1 of the reference pass at the G-buffer of render(c, frame),
+    // Renders samples 0 .. samples - 1 of the reference pass at the G-buffer of the last render(),
     // in batches of kBatch; returns the GPU ms of each batch. The samples' random numbers depend on
     // their index only, so the batch size does not change the image.
     constexpr uint32_t kBatch = 64;  // the --reference batch since issue 6: a short dispatch on lavapipe
     static_assert(kBatch <= VGB_MAX_REFERENCE_BATCH, "the shader loop stops at VGB_MAX_REFERENCE_BATCH");
-    auto render_reference = [&](VgbFrameConstants& k, uint32_t frame, uint32_t samples, uint32_t stream, bool progress) {
+    auto render_reference = [&](VgbFrameConstants& k, uint32_t samples, uint32_t stream, bool progress) {
         renderer.clear_reference();
         std::vector<double> batch_ms;
         for (uint32_t done = 0; done < samples;) {
@@ -220,20 +225,20 @@ int run(const Options& o) {
     std::vector<double> frame_times, rays_per_frame;
     uint32_t last = o.frames - 1;
     for (uint32_t f = 0; f < o.frames; ++f) {
+        // The previous frame ends here, so that every `continue` below passes it and `frame`
+        // still describes the last frame after the loop (its slots hold the outputs).
+        if (f > 0) frame.end_frame();
         SceneFrameData fd = build_frame_data(scene, f);
         renderer.upload_frame(fd);
-        c.params = params;
-        // frame_index seeds the SDK's random streams: the seed moves every run to another stream.
-        c.params.frame_index = f + o.seed * 0x9E3779B9u;
         c.sizes.w = static_cast<uint32_t>(fd.lights.size());
         set_columns(c.view_proj, view_projection(fd.camera, aspect));
         set_columns(c.prev_view_proj, view_projection(fd.prev_camera, aspect));
         c.camera_position = pdfsim_float4(fd.camera.position, 0.0f);
         c.prev_camera_position = pdfsim_float4(fd.prev_camera.position, 0.0f);
-        c.reference = pdfsim_uint4(0u, 0u, f > 0 ? 1u : 0u, c.params.frame_index & 0xffffu);
+        c.reference = pdfsim_uint4(0u, 0u, frame.history_valid() ? 1u : 0u, frame.frame_index() & 0xffffu);
         const bool restir = !o.reference;
         if (o.reference && f != last) continue;  // the reference needs only the last frame's G-buffer
-        renderer.render(c, f, restir);
+        renderer.render(c, frame, restir);
         double frame_ms = 0.0;
         for (int p = 0; p < kPassCount; ++p) frame_ms += std::max(0.0, renderer.pass_ms[p]);
         if (f >= o.warmup || o.frames <= o.warmup) {
@@ -242,13 +247,13 @@ int run(const Options& o) {
             frame_times.push_back(frame_ms);
         }
         if (!restir) continue;
-        std::vector<float> dbg = renderer.read_floats(VGB_B_DEBUG, f);
+        std::vector<float> dbg = renderer.read_floats(VGB_B_DEBUG);
         double rays = 0.0;
         for (uint32_t i = 0; i < pixels; ++i) rays += dbg[(size_t(pixels) + i) * 4 + 3];
         rays_per_frame.push_back(rays);
         if (!trace) continue;
         // The trace's reference of this frame: from the cache, or rendered now at this frame's
-        // G-buffer (still the current half) with the seed-independent stream.
+        // G-buffer (still the current slot) with the seed-independent stream.
         key.frame = f;
         ImageRGBA ref;
         double ref_ms = 0.0;
@@ -256,12 +261,12 @@ int run(const Options& o) {
         if (hit) {
             ++cache_hits;
         } else {
-            for (double ms : render_reference(c, f, o.trace_reference, VGB_TRACE_REFERENCE_STREAM, false)) ref_ms += std::max(0.0, ms);
-            ref = reference_image(renderer.read_floats(VGB_B_REFERENCE, f), o.width, o.height);
+            for (double ms : render_reference(c, o.trace_reference, VGB_TRACE_REFERENCE_STREAM, false)) ref_ms += std::max(0.0, ms);
+            ref = reference_image(renderer.read_floats(VGB_B_REFERENCE), o.width, o.height);
             cache->store(key, ref);
         }
-        std::vector<float> beauty_buf = renderer.read_floats(VGB_B_BEAUTY, f);
-        std::vector<float> gbuf0 = renderer.read_floats(VGB_B_GBUFFER, f), gbuf1 = renderer.read_floats(VGB_B_GBUFFER + 1, f);
+        std::vector<float> beauty_buf = renderer.read_floats(VGB_B_BEAUTY);
+        std::vector<float> gbuf0 = renderer.read_floats(VGB_B_GBUFFER), gbuf1 = renderer.read_floats(VGB_B_GBUFFER + 1);
         TraceFrameImages ti;
         ti.beauty = beauty_buf.data();
         ti.reference = ref.rgba.data();
@@ -283,13 +288,13 @@ int run(const Options& o) {
     // (stream: per seed and frame, as before the trace existed)
     uint32_t ref_done = 0;
     if (o.reference) {
-        pass_times[kPassReference] = render_reference(c, last, o.reference_samples, c.params.frame_index & 0xffffu, true);
+        pass_times[kPassReference] = render_reference(c, o.reference_samples, frame.frame_index() & 0xffffu, true);
         ref_done = o.reference_samples;
     }
 
     // ---- outputs ----------------------------------------------------------------------------------
     const uint32_t w = o.width, h = o.height;
-    std::vector<float> gbuf = renderer.read_floats(VGB_B_GBUFFER, last);
+    std::vector<float> gbuf = renderer.read_floats(VGB_B_GBUFFER);
     size_t surface_pixels = 0;
     for (uint32_t i = 0; i < pixels; ++i) surface_pixels += gbuf[size_t(i) * 4 + 3] > 0.0f;
     std::vector<std::string> written;
@@ -307,13 +312,13 @@ int run(const Options& o) {
     size_t non_finite = 0;
     ImageRGBA beauty;
     if (o.reference) {
-        beauty = reference_image(renderer.read_floats(VGB_B_REFERENCE, last), w, h);
+        beauty = reference_image(renderer.read_floats(VGB_B_REFERENCE), w, h);
         non_finite += count_non_finite(beauty);
         save("reference", beauty, 1.0f);
     } else {
-        std::vector<float> b = renderer.read_floats(VGB_B_BEAUTY, last);
+        std::vector<float> b = renderer.read_floats(VGB_B_BEAUTY);
         beauty = plane_image(b, w, h, 0);
-        std::vector<float> dbg = renderer.read_floats(VGB_B_DEBUG, last);
+        std::vector<float> dbg = renderer.read_floats(VGB_B_DEBUG);
         ImageRGBA axis = plane_image(dbg, w, h, 0);
         for (size_t i = 0; i < pixels; ++i) axis.rgba[i * 4 + 3] = 1.0f;
         ImageRGBA axis_view = axis;  // PNG: axis * 0.5 + 0.5
@@ -391,10 +396,9 @@ int run(const Options& o) {
     rec["reference_samples"] = ref_done;
     rec["non_finite_values"] = non_finite;
     rec["surface_pixels"] = surface_pixels;
-    // The parameters of the last frame as the shaders saw them (frame_index included).
-    PdfsimParams used = params;
-    used.frame_index = last + o.seed * 0x9E3779B9u;
-    rec["params"] = params_json(used);
+    // The parameters of the last frame as the shaders saw them (frame_index included; every
+    // pass has the same block).
+    rec["params"] = params_json(frame.params(Pass::spatial));
     nlohmann::json ms, ms_frames;
     std::printf("%-10s %10s\n", "pass", "median ms");
     for (const auto& [p, v] : pass_times) {

@@ -8,8 +8,9 @@
 
 // Every pass uses the same descriptor set layout (set 0, storage buffers only, all stages):
 // one layout keeps the host simple, and a pass simply ignores the bindings it does not read.
-// The *_PREV bindings are the other half of a ping-pong pair: the host keeps two descriptor
-// sets and swaps the halves every frame.
+// The G-buffer, lobe and reservoir bindings are slots of pdfsim::FrameContext (renderer.cpp,
+// Renderer::bound): the host keeps one descriptor set per FrameContext binding set and binds
+// this frame's. VGB_B_FRAME is a dynamic storage buffer: each pass sees its own block.
 #define VGB_B_FRAME 0            // VgbFrameConstants[1]
 #define VGB_B_VERTICES 1         // SceneVertex[]
 #define VGB_B_TRIANGLES 2        // SceneTriangle[]
@@ -25,11 +26,11 @@
 #define VGB_B_GBUFFER_PREV 14    // 14 .. 18: the previous frame's planes
 #define VGB_B_INITIAL 19         // PdfsimPackedReservoir[pixels]: initial sampling's reservoir
 #define VGB_B_ESTIMATOR 20       // float4[pixels]: initial sampling's estimator sample (xyz dir, w weight)
-#define VGB_B_TEMPORAL 21        // PdfsimPackedReservoir[pixels]: after temporal resampling (spatial input)
+#define VGB_B_TEMPORAL 21        // PdfsimPackedReservoir[pixels]: after temporal resampling (spatial input; the reservoir slot that is not the history)
 #define VGB_B_LOBES 22           // PdfsimPackedLobeState[pixels]: this frame's lobe states
 #define VGB_B_LOBES_PREV 23      // PdfsimPackedLobeState[pixels]: the previous frame's
 #define VGB_B_RESERVOIRS 24      // PdfsimPackedReservoir[pixels]: this frame's final reservoirs (shading, next history)
-#define VGB_B_RESERVOIRS_PREV 25 // PdfsimPackedReservoir[pixels]: the previous frame's (temporal history)
+#define VGB_B_RESERVOIRS_PREV 25 // PdfsimPackedReservoir[pixels]: the previous frame's (temporal history; the same slot as VGB_B_RESERVOIRS, read before the spatial pass overwrites it)
 #define VGB_B_BEAUTY 26          // float4[pixels]: linear radiance (W m^-2 sr^-1), a = 1
 #define VGB_B_DEBUG 27           // float4[VGB_DEBUG_PLANES * pixels]: debug views (VGB_DEBUG_*)
 #define VGB_B_REFERENCE 28       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
@@ -58,7 +59,7 @@
 
 struct VgbFrameConstants
 {
-    PdfsimParams params;            // the SDK's parameters; params.frame_index = seed * 65536 + frame
+    PdfsimParams params;            // the SDK's parameters of this pass (FrameContext::params); frame_index = seed * 0x9E3779B9 + frame
     pdfsim_float4 view_proj[4];     // columns of clip-from-world (Vulkan clip space: y down, depth 0..1)
     pdfsim_float4 prev_view_proj[4];  // the previous frame's (motion vectors, frame 0: equal)
     pdfsim_float4 camera_position;  // xyz: eye (m); w: 0
