@@ -26,6 +26,18 @@ struct Fnv1a {
 
 }  // namespace
 
+uint64_t reference_scene_state(const SceneFrameData& d) {
+    Fnv1a f;
+    const CameraPose& c = d.camera;
+    const float cam[10] = {c.position.x, c.position.y, c.position.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z, c.fov_x_deg};
+    f.add(cam, sizeof(cam));
+    f.add_u32(uint32_t(d.vertices.size()));
+    if (!d.vertices.empty()) f.add(d.vertices.data(), d.vertices.size() * sizeof(d.vertices[0]));
+    f.add_u32(uint32_t(d.lights.size()));
+    if (!d.lights.empty()) f.add(d.lights.data(), d.lights.size() * sizeof(d.lights[0]));
+    return f.h;
+}
+
 std::string reference_cache_name(const ReferenceKey& k) {
     Fnv1a f;
     const char tag[] = "pdfsim vgb trace reference";
@@ -33,7 +45,9 @@ std::string reference_cache_name(const ReferenceKey& k) {
     f.add_u32(kReferenceCacheVersion);
     f.add_u32(uint32_t(k.scene_content.size()));
     f.add(k.scene_content.data(), k.scene_content.size());
-    for (uint32_t v : {k.vpls, k.width, k.height, k.frame, k.samples}) f.add_u32(v);
+    for (uint32_t v : {k.vpls, k.width, k.height, k.samples}) f.add_u32(v);
+    f.add_u32(uint32_t(k.scene_state));
+    f.add_u32(uint32_t(k.scene_state >> 32));
     char name[64];
     std::snprintf(name, sizeof(name), "vgb_trace_ref_%016llx.exr", static_cast<unsigned long long>(f.h));
     return name;

@@ -254,7 +254,7 @@ int run(const Options& o) {
         if (!trace) continue;
         // The trace's reference of this frame: from the cache, or rendered now at this frame's
         // G-buffer (still the current slot) with the seed-independent stream.
-        key.frame = f;
+        key.scene_state = reference_scene_state(fd);
         ImageRGBA ref;
         double ref_ms = 0.0;
         const bool hit = cache->load(key, ref);

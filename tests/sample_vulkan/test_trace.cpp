@@ -216,3 +216,17 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
         CHECK(ra["pass_ms"][pass].size() == 3);
     }
 }
+
+TEST_CASE("sample_vulkan: a static scene's frames share one cached trace reference, a moving one's do not",
+          "[sample_vulkan][gpu]") {
+    // The cache key is the scene's state at the frame (camera, vertices, lights), not the frame
+    // number: contact does not move, so its 5 frames render one reference; animated moves every frame.
+    const std::string cache = fresh_dir("trace_cache_state"), a = fresh_dir("trace_static"), b = fresh_dir("trace_moving");
+    RunResult r = run_sample("--scene contact --width 64 --height 48 --frames 5 --warmup 2 --vpls 4096 --trace-reference 64 --reference-cache '" +
+                             cache + "' --out '" + a + "'");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK(read_record(a)["trace"]["reference_cache_hits"] == 4);
+    const nlohmann::json rb = run_trace(b, "--reference-cache '" + cache + "'");
+    CHECK(rb["trace"]["reference_cache_hits"] == 0);
+}
