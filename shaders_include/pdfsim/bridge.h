@@ -15,10 +15,24 @@
 // sample's integration_samples/vulkan_gbuffer/shaders/sample_bridge.h (a rasterized G-buffer,
 // VPLs, BVH shadow rays; buffers in bridge.glsl and bridge.hlsl). docs/integration.md walks
 // through one frame.
+//
+// Option PDFSIM_BRIDGE_PACKED_LOBES (define it to 1 before the include; default 0, unset): the
+// spatial pass reads each neighbour's lobe as the 4-byte packed state the temporal pass wrote
+// (pdfsim_bridge_load_packed_lobe_state instead of pdfsim_bridge_load_lobe_state) and takes its
+// comparison lobe straight from the bits (pdfsim_comparison_lobe_unpack: an octahedral decode
+// and one exp, no unpacking, fitting or smoothing per neighbour). The acceptance weights then
+// equal the unpacked path's within float rounding of that decode (docs/math.md s.7, "the
+// spatial stage on the packed lobes"), and bit for bit where no lobe is read. An engine that
+// stores PdfsimPackedLobeState (the default layout) wants it; one that keeps float states or the
+// 8-byte layout leaves it unset.
 #ifndef PDFSIM_BRIDGE_H
 #define PDFSIM_BRIDGE_H
 #include "heuristics.h"
 #include "reservoir.h"
+
+#ifndef PDFSIM_BRIDGE_PACKED_LOBES
+#define PDFSIM_BRIDGE_PACKED_LOBES 0
+#endif
 
 #ifndef PDFSIM_BRIDGE_SURFACE_DEFINED
 #error "pdfsim: define struct PdfsimBridgeSurface and #define PDFSIM_BRIDGE_SURFACE_DEFINED before including the pdfsim resampling stages (see pdfsim/bridge.h)"
@@ -71,7 +85,19 @@ pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface surface, pdfs
 // The spatial pass's inputs at another pixel of the current frame: the reservoir after temporal
 // resampling and the pixel's mean-direction state. Return false when unavailable.
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimReservoir) reservoir);
+#if PDFSIM_BRIDGE_PACKED_LOBES
+// With PDFSIM_BRIDGE_PACKED_LOBES = 1, in place of pdfsim_bridge_load_lobe_state: the lobe state at
+// another pixel of the current frame as stored, the 4-byte PdfsimPackedLobeState that
+// pdfsim_lobe_state_pack(state, PdfsimParams.vmf_alpha) wrote (the same alpha as the spatial
+// pass's params: the sharpness code depends on it). Return false when unavailable (the neighbour
+// is then compared as a reset state, as on the unpacked path). Any bit pattern is valid input.
+pdfsim_bool pdfsim_bridge_load_packed_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimPackedLobeState) lobe);
+#else
+// Without PDFSIM_BRIDGE_PACKED_LOBES: the mean-direction state at another pixel of the current
+// frame (e.g. pdfsim_lobe_state_unpack of the stored bits). Return false when unavailable (read as
+// pdfsim_lobe_state_reset). The spatial pass sanitizes it and fits its comparison lobe.
 pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLobeState) lobe);
+#endif
 
 // The motion of the surface point seen through `pixel` (its centre) back to the previous frame,
 // as the engine's G-buffer pass writes it for TAA or upscaling:

@@ -64,10 +64,11 @@ PDFSIM_FUNC pdfsim_float pdfsim_spatial_lin_gate(PdfsimBridgeSurface surface, pd
 
 // Spatial resampling of the pixel's reservoir `canonical` (after temporal resampling) with
 // p.spatial_samples neighbours (<= PDFSIM_MAX_SPATIAL_SAMPLES) within p.spatial_radius pixels.
-// Each neighbour's acceptance weight a (pdfsim_acceptance_with_lobes, the pixel's own lobe fitted
-// once) under p.heuristic scales its confidence (pdfsim_effective_confidence): M'_i. With
-// PDFSIM_HEURISTIC_LIN the connection-length part of the test is not in a but in a per-sample gate
-// g(x) (pdfsim_spatial_lin_gate), so a neighbour's confidence at sample x is g(x) M'_i.
+// Each neighbour's acceptance weight a (pdfsim_acceptance_with_lobes with the pixel's comparison
+// lobe `lobe`, given once for all neighbours) under p.heuristic scales its confidence
+// (pdfsim_effective_confidence): M'_i. With PDFSIM_HEURISTIC_LIN the connection-length part of the
+// test is not in a but in a per-sample gate g(x) (pdfsim_spatial_lin_gate), so a neighbour's
+// confidence at sample x is g(x) M'_i.
 // Normalizations:
 //  - PDFSIM_NORMALIZATION_INV_M: weights p^_c(y_i) W_i g(y_i) M'_i and W = sum / (p^_c(y) sum M'):
 //    the talk's biased setting (a neighbour whose sample is occluded here still counts in M);
@@ -88,9 +89,20 @@ PDFSIM_FUNC pdfsim_float pdfsim_spatial_lin_gate(PdfsimBridgeSurface surface, pd
 // and once from this surface to the selected sample when it came from a neighbour, zeroing W when
 // occluded, so the output again holds a visible sample (for shading at 1 ray per pixel and as the
 // next frame's history): at most p.spatial_samples + 1 rays, counted in shadow_rays.
+// Neighbour lobes: without PDFSIM_BRIDGE_PACKED_LOBES the state from pdfsim_bridge_load_lobe_state,
+// sanitized, and its comparison lobe fitted (pdfsim_comparison_lobe); with it the 4-byte state from
+// pdfsim_bridge_load_packed_lobe_state and its comparison lobe decoded from the bits
+// (pdfsim_comparison_lobe_unpack) and its count read from them (pdfsim_lobe_state_packed_count, the
+// hybrid's PDFSIM_HYBRID_COUNT_LOBE). Either way a lobe is read only when
+// pdfsim_heuristic_uses_lobes(p), and a neighbour whose load fails is a reset state (uniform lobe,
+// count 0). `lobe` is the pixel's own comparison lobe (pdfsim_comparison_lobe or
+// pdfsim_comparison_lobe_unpack under p; read only when pdfsim_heuristic_uses_lobes(p)) and
+// `lobe_count` its state's count (clamped into [0, PDFSIM_LOBE_MAX_COUNT]); most callers use
+// pdfsim_spatial_resampling or pdfsim_spatial_resampling_packed, which derive both.
 // The lobe states are read, never changed: the estimate stays per pixel. Spatial random stream.
-PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canonical, PdfsimBridgeSurface surface,
-                                                         PdfsimLobeState lobe, pdfsim_uint2 pixel, PdfsimParams p)
+PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling_with_lobe(PdfsimReservoir canonical, PdfsimBridgeSurface surface,
+                                                                   PdfsimVmf lobe, pdfsim_float lobe_count, pdfsim_uint2 pixel,
+                                                                   PdfsimParams p)
 {
     PdfsimRng rng = pdfsim_rng_init(pixel, p.frame_index, PDFSIM_RNG_STREAM_SPATIAL);
     canonical = pdfsim_reservoir_sanitize(canonical);
@@ -106,13 +118,12 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
 
     PdfsimNeighborInfo self_info;
     self_info.surface = pdfsim_bridge_surface_info(surface);
-    self_info.lobe = pdfsim_lobe_state_sanitize(lobe);
+    // Of the state, pdfsim_acceptance_with_lobes reads only the count (the hybrid's blend factor).
+    self_info.lobe = pdfsim_lobe_state_reset();
+    self_info.lobe.count = min(pdfsim_sanitize_weight(lobe_count), PDFSIM_LOBE_MAX_COUNT);
     self_info.reservoir_m = pdfsim_sanitize_weight(canonical.M);
     self_info.connection_length = 0.0f;
     pdfsim_bool lobes_used = pdfsim_heuristic_uses_lobes(p);
-    // The pixel's own comparison lobe, fitted once for all neighbours (no ?: on structs: DXC).
-    PdfsimVmf self_lobe = pdfsim_vmf_uniform();
-    if (lobes_used) self_lobe = pdfsim_comparison_lobe(self_info.lobe, p);
 
     // Pass 1: which neighbours exist and how much each is accepted.
     pdfsim_int2 nb_pixel[PDFSIM_MAX_SPATIAL_SAMPLES];
@@ -133,20 +144,31 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
         if (q.x < 0 || q.y < 0 || q.x >= vw || q.y >= vh) continue;
         PdfsimBridgeSurface ns = surface;  // initialized: DXC -Wall warns on uninitialized out arguments
         PdfsimReservoir nr = pdfsim_reservoir_empty();
-        PdfsimLobeState nl = pdfsim_lobe_state_reset();
         if (!pdfsim_bridge_load_surface(q, false, ns)) continue;
         if (!pdfsim_bridge_load_reservoir(q, nr)) continue;
         nr = pdfsim_reservoir_sanitize(nr);
-        if (!pdfsim_bridge_load_lobe_state(q, nl)) nl = pdfsim_lobe_state_reset();
         PdfsimNeighborInfo other;
         other.surface = pdfsim_bridge_surface_info(ns);
-        other.lobe = pdfsim_lobe_state_sanitize(nl);
         other.reservoir_m = pdfsim_sanitize_weight(nr.M);
         // Lin: the connection-length gate is applied per sample in pass 2; here it always passes.
         other.connection_length = lin ? PDFSIM_FLT_MAX : 0.0f;
         PdfsimVmf other_lobe = pdfsim_vmf_uniform();
+#if PDFSIM_BRIDGE_PACKED_LOBES
+        // The comparison lobe and the count straight from the bits: every pattern is valid, so
+        // nothing is sanitized; a failed load stays the reset state (count 0, uniform lobe).
+        PdfsimPackedLobeState nl;
+        nl.data = 0u;
+        pdfsim_bool nl_loaded = pdfsim_bridge_load_packed_lobe_state(q, nl);
+        other.lobe = pdfsim_lobe_state_reset();
+        if (nl_loaded) other.lobe.count = pdfsim_lobe_state_packed_count(nl);
+        if (lobes_used && nl_loaded) other_lobe = pdfsim_comparison_lobe_unpack(nl, p);
+#else
+        PdfsimLobeState nl = pdfsim_lobe_state_reset();
+        if (!pdfsim_bridge_load_lobe_state(q, nl)) nl = pdfsim_lobe_state_reset();
+        other.lobe = pdfsim_lobe_state_sanitize(nl);
         if (lobes_used) other_lobe = pdfsim_comparison_lobe(other.lobe, p);
-        pdfsim_float a = pdfsim_acceptance_with_lobes(self_info, other, self_lobe, other_lobe, p);
+#endif
+        pdfsim_float a = pdfsim_acceptance_with_lobes(self_info, other, lobe, other_lobe, p);
         res.acceptance_sum += a;
         nb_conf[j] = pdfsim_effective_confidence(a, nr.M, p.normalization);
         m_n += nb_conf[j];
@@ -236,6 +258,30 @@ PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canoni
     }
     res.reservoir = r;
     return res;
+}
+
+// The spatial stage (pdfsim_spatial_resampling_with_lobe) with the pixel's own mean-direction
+// state `lobe` (sanitized; its comparison lobe fitted once, pdfsim_comparison_lobe).
+PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling(PdfsimReservoir canonical, PdfsimBridgeSurface surface,
+                                                         PdfsimLobeState lobe, pdfsim_uint2 pixel, PdfsimParams p)
+{
+    PdfsimLobeState s = pdfsim_lobe_state_sanitize(lobe);
+    PdfsimVmf l = pdfsim_vmf_uniform();  // (no ?: on structs: DXC)
+    if (pdfsim_heuristic_uses_lobes(p)) l = pdfsim_comparison_lobe(s, p);
+    return pdfsim_spatial_resampling_with_lobe(canonical, surface, l, s.count, pixel, p);
+}
+
+// The spatial stage (pdfsim_spatial_resampling_with_lobe) with the pixel's own 4-byte state as
+// stored (pdfsim_lobe_state_pack with p.vmf_alpha): its comparison lobe and count are read from
+// the bits. With PDFSIM_BRIDGE_PACKED_LOBES both sides of every comparison are then decoded the
+// same way, so two pixels holding the same bits accept each other with exactly 1, as on the
+// unpacked path; without it the neighbours are fitted and the two sides differ by float rounding.
+PDFSIM_FUNC PdfsimSpatialResult pdfsim_spatial_resampling_packed(PdfsimReservoir canonical, PdfsimBridgeSurface surface,
+                                                                PdfsimPackedLobeState lobe, pdfsim_uint2 pixel, PdfsimParams p)
+{
+    PdfsimVmf l = pdfsim_vmf_uniform();
+    if (pdfsim_heuristic_uses_lobes(p)) l = pdfsim_comparison_lobe_unpack(lobe, p);
+    return pdfsim_spatial_resampling_with_lobe(canonical, surface, l, pdfsim_lobe_state_packed_count(lobe), pixel, p);
 }
 
 #endif  // PDFSIM_SPATIAL_RESAMPLING_H

@@ -4,6 +4,8 @@
 #   pdfsim_bench_cpu  Google Benchmark, core functions on one CPU thread          (label cpu)
 #   pdfsim_bench_gpu  neighbour-rejection compute pass, GLSL and HLSL, timestamps  (label gpu,
 #                     only with PDFSIM_GPU_TESTS)
+#   pdfsim_bench_spatial_stage  the whole spatial stage, unpacked lobes against
+#                     PDFSIM_BRIDGE_PACKED_LOBES, GLSL timed and HLSL checked      (label gpu)
 
 find_package(benchmark REQUIRED)
 
@@ -68,3 +70,38 @@ add_dependencies(pdfsim_bench_gpu ${_bench_spv_targets})
 
 add_test(NAME bench.gpu_smoke COMMAND pdfsim_bench_gpu --size 64x64 --repeats 2)
 set_tests_properties(bench.gpu_smoke PROPERTIES LABELS gpu TIMEOUT 600)
+
+# The whole spatial stage with today's lobe path and with PDFSIM_BRIDGE_PACKED_LOBES
+# (docs/performance.md, "The spatial stage on the packed lobes"): one SPIR-V per language and mode.
+set(_stage_spv_defs "")
+set(_stage_spv_targets "")
+foreach(_lang GLSL HLSL)
+    if(_lang STREQUAL "GLSL")
+        set(_src shaders/spatial_stage_bench.comp)
+        set(_compilers GLSLANG)
+    else()
+        set(_src shaders/spatial_stage_bench.hlsl)
+        set(_compilers ${PDFSIM_HLSL_COMPILERS})
+    endif()
+    foreach(_mode 0 1)
+        set(_t pdfsim_stage_bench_${_lang}_${_mode})
+        pdfsim_add_shader(${_t}
+            SOURCE ${_src}
+            LANG ${_lang}
+            STAGE comp
+            INCLUDE_DIRS "${CMAKE_CURRENT_SOURCE_DIR}/shaders"
+            DEFINES PDFSIM_BRIDGE_PACKED_LOBES=${_mode}
+            COMPILERS ${_compilers}
+            DXC_FLAGS ${PDFSIM_TEST_DXC_FLAGS}
+            SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})
+        list(APPEND _stage_spv_targets ${_t})
+        list(APPEND _stage_spv_defs
+            "PDFSIM_STAGE_BENCH_SPV_${_lang}_${_mode}=\"$<TARGET_PROPERTY:${_t},PDFSIM_SPIRV_FILE>\"")
+    endforeach()
+endforeach()
+add_executable(pdfsim_bench_spatial_stage bench_spatial_stage.cpp)
+target_link_libraries(pdfsim_bench_spatial_stage PRIVATE pdfsim::pdfsim pdfsim_warnings pdfsim_vk_test_support)
+target_compile_definitions(pdfsim_bench_spatial_stage PRIVATE ${_stage_spv_defs})
+add_dependencies(pdfsim_bench_spatial_stage ${_stage_spv_targets})
+add_test(NAME bench.spatial_stage_smoke COMMAND pdfsim_bench_spatial_stage --size 64x64 --repeats 2)
+set_tests_properties(bench.spatial_stage_smoke PROPERTIES LABELS gpu TIMEOUT 600)

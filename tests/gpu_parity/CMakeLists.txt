@@ -86,6 +86,85 @@ if(TARGET gpu_parity)
         "PARITY_REPORT_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 endif()
 
+# ---- The same suite with PDFSIM_BRIDGE_PACKED_LOBES = 1 (bridge.h) --------------------------------
+# The spatial stage then reads the neighbours' 4-byte lobe states (cases 85, 86 and 102 of
+# parity_body.h, in parts 3, 4 and 5). Parts 0-2 call no spatial stage, so their SPIR-V is the
+# default build's; parts 3-5 are built again with the option, and the C++ mirror too. Tests:
+# "gpu_parity (packed lobes): ..." (GPU, every language against the packed mirror and HLSL against
+# GLSL) and the mirror's own CPU checks.
+set(_packed_parts 3 4 5)
+foreach(_lang GLSL HLSL)
+    string(TOLOWER "${_lang}" _l)
+    set(_compilers GLSLANG)
+    if(_lang STREQUAL "GLSL")
+        set(_src parity.comp)
+    else()
+        set(_src parity.hlsl)
+        set(_compilers ${PDFSIM_HLSL_COMPILERS})
+    endif()
+    foreach(_part IN LISTS _packed_parts)
+        set(_t pdfsim_gpu_parity_packed_${_l}_${_part})
+        pdfsim_add_shader(${_t} SOURCE ${_src} LANG ${_lang} STAGE comp
+            OUTPUT spv/parity_packed_${_l}_${_part}.spv INCLUDE_DIRS "${_parity_dir}"
+            DEFINES PARITY_PART=${_part} PDFSIM_BRIDGE_PACKED_LOBES=1
+            COMPILERS ${_compilers} DXC_FLAGS ${_parity_dxc_flags} SLANG_FLAGS ${PDFSIM_TEST_SLANG_FLAGS})
+        list(APPEND _parity_shaders ${_t})
+    endforeach()
+endforeach()
+set(_packed_defs "")
+foreach(_c GLSLANG_GLSL GLSLANG_HLSL DXC SLANG)
+    if(_c STREQUAL "GLSLANG_GLSL")
+        set(_l glsl)
+        set(_prop PDFSIM_SPIRV_FILE_GLSLANG)
+        set(_name GLSL)
+    elseif(_c STREQUAL "GLSLANG_HLSL")
+        set(_l hlsl)
+        set(_prop PDFSIM_SPIRV_FILE_GLSLANG)
+        set(_name HLSL)
+    else()
+        set(_l hlsl)
+        set(_prop PDFSIM_SPIRV_FILE_${_c})
+        set(_name ${_c})
+        if(NOT _c IN_LIST PDFSIM_HLSL_COMPILERS)
+            list(APPEND _packed_defs "PARITY_${_name}_SPVS=")
+            continue()
+        endif()
+    endif()
+    set(_list "")
+    foreach(_part RANGE ${_parity_last_part})
+        if(_part IN_LIST _packed_parts)
+            string(APPEND _list "\"$<TARGET_PROPERTY:pdfsim_gpu_parity_packed_${_l}_${_part},${_prop}>\",")
+        else()
+            string(APPEND _list "\"$<TARGET_PROPERTY:pdfsim_gpu_parity_${_l}_${_part},${_prop}>\",")
+        endif()
+    endforeach()
+    list(APPEND _packed_defs "PARITY_${_name}_SPVS=${_list}")
+endforeach()
+add_custom_target(pdfsim_gpu_parity_packed_shaders DEPENDS ${_parity_shaders})
+
+add_library(pdfsim_parity_mirror_packed STATIC parity_mirror.cpp parity_mirror.hpp)
+target_include_directories(pdfsim_parity_mirror_packed PUBLIC "${_parity_dir}")
+target_compile_definitions(pdfsim_parity_mirror_packed PRIVATE PDFSIM_BRIDGE_PACKED_LOBES=1)
+target_link_libraries(pdfsim_parity_mirror_packed PUBLIC pdfsim::pdfsim PRIVATE pdfsim_warnings)
+pdfsim_add_catch_test(gpu_parity_mirror_packed LABEL cpu
+    SOURCES gpu_parity_mirror_test.cpp
+    LIBS pdfsim_parity_mirror_packed)
+if(TARGET gpu_parity_mirror_packed)
+    target_compile_definitions(gpu_parity_mirror_packed PRIVATE "PARITY_TEST_PREFIX=\"gpu_parity (packed lobes): \"")
+endif()
+pdfsim_add_catch_test(gpu_parity_packed LABEL gpu
+    SOURCES gpu_parity_test.cpp
+    LIBS pdfsim_parity_mirror_packed pdfsim_vk_test_support)
+if(TARGET gpu_parity_packed)
+    add_dependencies(gpu_parity_packed ${_parity_shaders})
+    target_compile_definitions(gpu_parity_packed PRIVATE
+        ${_packed_defs}
+        "PARITY_TEST_PREFIX=\"gpu_parity (packed lobes): \""
+        PARITY_SKIP_PARAMS_LAYOUT=1
+        "PARITY_REPORT_DIR=\"${CMAKE_CURRENT_BINARY_DIR}/packed\"")
+    file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/packed")
+endif()
+
 # CPU: parity_body.h calls every public function of the portable headers.
 add_test(NAME gpu_parity.covers_every_public_function
     COMMAND "${CMAKE_COMMAND}"

@@ -4,6 +4,11 @@
 // build too, so the edge-case rows also exercise the C++ headers under the sanitizers.
 #include <catch2/catch.hpp>
 
+// The packed-lobes build of this test (tests/gpu_parity/CMakeLists.txt) names its cases apart.
+#ifndef PARITY_TEST_PREFIX
+#define PARITY_TEST_PREFIX "gpu_parity: "
+#endif
+
 #include "parity_mirror.hpp"
 
 #include <cmath>
@@ -21,7 +26,7 @@ float as_float(uint32_t u)
 
 }  // namespace
 
-TEST_CASE("gpu_parity: the input table holds ordinary values and every edge case", "[cpu]")
+TEST_CASE(PARITY_TEST_PREFIX "the input table holds ordinary values and every edge case", "[cpu]")
 {
     const parity::Table t = parity::make_table();
     REQUIRE(t.rows > 0);
@@ -55,7 +60,7 @@ TEST_CASE("gpu_parity: the input table holds ordinary values and every edge case
     CHECK(ordinary);
 }
 
-TEST_CASE("gpu_parity: the C++ mirror evaluates every function on every row", "[cpu]")
+TEST_CASE(PARITY_TEST_PREFIX "the C++ mirror evaluates every function on every row", "[cpu]")
 {
     const parity::Table t = parity::make_table();
     const std::vector<uint32_t> scene = parity::make_scene();
@@ -114,7 +119,7 @@ TEST_CASE("gpu_parity: the C++ mirror evaluates every function on every row", "[
 // The known-answer rows (parity_mirror.cpp, add_known_answers): closed forms and IEEE half bit
 // patterns computed on the host in double. The C++ mirror must meet them (the GPU builds are held
 // to the same rows in gpu_parity_test.cpp), and they cover the functions they are meant for.
-TEST_CASE("gpu_parity: the C++ mirror meets every known answer of the table", "[cpu]")
+TEST_CASE(PARITY_TEST_PREFIX "the C++ mirror meets every known answer of the table", "[cpu]")
 {
     const parity::Table t = parity::make_table();
     const parity::Evaluation e = parity::evaluate_cpu(t, parity::make_scene());
@@ -140,7 +145,7 @@ TEST_CASE("gpu_parity: the C++ mirror meets every known answer of the table", "[
 // e^-1.00001), a "GPU" result equal to the mirror's but with that word set to 0, to 0.8 or 1.25
 // times the weight must be a mismatch (the former rule, 1e-5 beta relative, accepted anything in
 // [0, 2 w]), while 1.05 times it (inside the propagated bound of 0.095 in log) must match.
-TEST_CASE("gpu_parity: S^beta words are compared in log space at any beta", "[cpu]")
+TEST_CASE(PARITY_TEST_PREFIX "S^beta words are compared in log space at any beta", "[cpu]")
 {
     const parity::Table t = parity::make_table();
     const parity::Evaluation e = parity::evaluate_cpu(t, parity::make_scene());

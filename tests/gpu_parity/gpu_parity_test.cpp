@@ -8,6 +8,11 @@
 // without one the harness throws and the test fails.
 #include <catch2/catch.hpp>
 
+// The packed-lobes build of this test (tests/gpu_parity/CMakeLists.txt) names its cases apart.
+#ifndef PARITY_TEST_PREFIX
+#define PARITY_TEST_PREFIX "gpu_parity: "
+#endif
+
 #include "parity_layout.h"
 #include "parity_mirror.hpp"
 #include "vk_compute.hpp"
@@ -134,29 +139,29 @@ void check_language(const char* language, const std::vector<std::string>& spv)
 
 }  // namespace
 
-TEST_CASE("gpu_parity: GLSL build matches the C++ mirror on every function and row", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "GLSL build matches the C++ mirror on every function and row", "[gpu]")
 {
     check_language("GLSL", kGlslParts);
 }
 
-TEST_CASE("gpu_parity: HLSL build matches the C++ mirror on every function and row", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "HLSL build matches the C++ mirror on every function and row", "[gpu]")
 {
     check_language("HLSL", kHlslParts);
 }
 
-TEST_CASE("gpu_parity: HLSL built by DXC matches the C++ mirror on every function and row", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "HLSL built by DXC matches the C++ mirror on every function and row", "[gpu]")
 {
     require_built("DXC", kDxcParts);
     check_language("HLSL-DXC", kDxcParts);
 }
 
-TEST_CASE("gpu_parity: HLSL built by Slang matches the C++ mirror on every function and row", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "HLSL built by Slang matches the C++ mirror on every function and row", "[gpu]")
 {
     require_built("Slang", kSlangParts);
     check_language("HLSL-Slang", kSlangParts);
 }
 
-TEST_CASE("gpu_parity: GLSL and HLSL builds agree with each other", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "GLSL and HLSL builds agree with each other", "[gpu]")
 {
     VulkanCompute vk;
     const std::vector<uint32_t> glsl = run_gpu(vk, kGlslParts);
@@ -171,6 +176,8 @@ TEST_CASE("gpu_parity: GLSL and HLSL builds agree with each other", "[gpu]")
 }
 
 // ---- PdfsimParams across the boundary ------------------------------------------------------------
+// (Once: the packed-lobes build, PARITY_SKIP_PARAMS_LAYOUT, changes nothing here.)
+#ifndef PARITY_SKIP_PARAMS_LAYOUT
 namespace {
 
 // Every field in declaration order, read by name on the host (the shader writes them by name).
@@ -241,24 +248,25 @@ void check_params_layout(const char* spv)
 
 }  // namespace
 
-TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (GLSL)", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "PdfsimParams as push constant and storage buffer, field by field (GLSL)", "[gpu]")
 {
     check_params_layout(PARAMS_LAYOUT_GLSL_SPV);
 }
 
-TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (HLSL)", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "PdfsimParams as push constant and storage buffer, field by field (HLSL)", "[gpu]")
 {
     check_params_layout(PARAMS_LAYOUT_HLSL_SPV);
 }
 
-TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (HLSL, DXC)", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "PdfsimParams as push constant and storage buffer, field by field (HLSL, DXC)", "[gpu]")
 {
     require_built("DXC", {PARAMS_LAYOUT_DXC_SPV});
     check_params_layout(PARAMS_LAYOUT_DXC_SPV);
 }
 
-TEST_CASE("gpu_parity: PdfsimParams as push constant and storage buffer, field by field (HLSL, Slang)", "[gpu]")
+TEST_CASE(PARITY_TEST_PREFIX "PdfsimParams as push constant and storage buffer, field by field (HLSL, Slang)", "[gpu]")
 {
     require_built("Slang", {PARAMS_LAYOUT_SLANG_SPV});
     check_params_layout(PARAMS_LAYOUT_SLANG_SPV);
 }
+#endif  // PARITY_SKIP_PARAMS_LAYOUT

@@ -20,7 +20,7 @@
 
 // The GPU builds compile the cases in PARITY_PARTS parts (PARITY_PART = 0 .. PARITY_PARTS - 1),
 // one pipeline each: lavapipe's compile time grows much faster than linearly with the size of
-// one shader (all cases in one pipeline: about 50 s and 1.1 GB; the five parts: about 15 s in
+// one shader (all cases in one pipeline: about 50 s and 1.1 GB; five parts: about 15 s in
 // all). Without PARITY_PART (the C++ mirror) every case is compiled.
 #ifndef PARITY_PART
 #define PARITY_PART_ALL 1
@@ -467,6 +467,9 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PdfsimLobeState s = parity_lobe(row, 16u);
         pdfsim_lobe_state_reduce(s, parity_f(row, 3u));
         parity_out_lobe(o, s);
+        PdfsimLobeState c = parity_lobe(row, 16u);
+        pdfsim_lobe_state_cap(c, parity_f(row, 7u));  // cap f7
+        parity_out_lobe(o + 5u, c);
         break;
     }
     case 66u: parity_out_vmf(o, pdfsim_lobe_state_to_vmf(parity_lobe(row, 16u))); break;
@@ -798,6 +801,35 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_F(o + 1u, q.kb);
         PARITY_STORE_F(o + 2u, q.kd);
         PARITY_STORE_F(o + 3u, q.exponent);
+        break;
+    }
+#endif
+#if defined(PARITY_PART_ALL) || PARITY_PART == 5
+    // (Its own part: one more pipeline of two stage runs per row keeps part 3's dispatch short.)
+    case 102u:
+    {
+        // The spatial stage's other entries: the pixel's own lobe as its 4-byte state (the row's
+        // state packed with the row's alpha) and as a comparison lobe given directly. With
+        // PDFSIM_BRIDGE_PACKED_LOBES (the packed parity build) these and cases 85 and 86 read the
+        // neighbours' lobes from the bits.
+        pdfsim_uint2 px = parity_stage_pixel(row);
+        PdfsimBridgeSurface s;
+        pdfsim_bool ok = pdfsim_bridge_load_surface(pdfsim_int2(px), false, s);
+        PARITY_STORE_U(o, parity_bool(ok));
+        if (!ok) break;
+        PdfsimParams sp = parity_stage_params(row);
+        PdfsimPackedLobeState pk = pdfsim_lobe_state_pack(parity_lobe(row, 16u), sp.vmf_alpha);
+        PdfsimSpatialResult sr = pdfsim_spatial_resampling_packed(parity_stage_reservoir(row), s, pk, px, sp);
+        parity_out_reservoir(o + 1u, sr.reservoir);
+        PARITY_STORE_U(o + 8u, sr.neighbors_used);
+        PARITY_STORE_F(o + 9u, sr.acceptance_sum);
+        PARITY_STORE_U(o + 10u, sr.shadow_rays);
+        PdfsimVmf own = pdfsim_comparison_lobe_unpack(pk, sp);
+        PdfsimSpatialResult sw = pdfsim_spatial_resampling_with_lobe(parity_stage_reservoir(row), s, own, parity_f(row, 20u), px, sp);
+        parity_out_reservoir(o + 11u, sw.reservoir);
+        PARITY_STORE_U(o + 18u, sw.neighbors_used);
+        PARITY_STORE_F(o + 19u, sw.acceptance_sum);
+        PARITY_STORE_U(o + 20u, sw.shadow_rays);
         break;
     }
 #endif

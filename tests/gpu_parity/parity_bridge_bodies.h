@@ -188,6 +188,20 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLo
     return true;
 }
 
+// With PDFSIM_BRIDGE_PACKED_LOBES = 1 (the packed parity build) the spatial stage reads the same
+// word as stored, and decodes it with the params' alpha (the unpacking body above uses the default
+// alpha 100, so the two builds differ on rows with another alpha: each build is compared only with
+// its own C++ mirror).
+pdfsim_bool pdfsim_bridge_load_packed_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimPackedLobeState) lobe)
+{
+    lobe.data = 0u;
+    if (pixel.x < 0 || pixel.y < 0 || pixel.x >= PARITY_GB_SIZE || pixel.y >= PARITY_GB_SIZE) return false;
+    pdfsim_int b = parity_scene_base(pixel);
+    if ((PARITY_SCENE(b + 6) & 2u) == 0u) return false;
+    lobe.data = PARITY_SCENE(b + 4);
+    return true;
+}
+
 // Motion back to the previous frame: the previous camera sat 0.37 pixels to the left, so a point
 // lay 0.37 pixels further right last frame (depth unchanged: the shift is sideways). A per-pixel
 // term of -0.5 .. +1 pixels moves some reprojections across a pixel border or the step's edge

@@ -22,9 +22,9 @@
 // available, bit 1: lobe state available), 1 unused.
 #define PARITY_SCENE_WORDS 8
 
-#define PARITY_FUNCTION_COUNT 102u
+#define PARITY_FUNCTION_COUNT 103u
 // The GPU shader is built in this many parts (see parity_body.h); each part's pipeline runs over
 // every (row, function) and writes only the functions it holds.
-#define PARITY_PARTS 5
+#define PARITY_PARTS 6
 
 #endif

@@ -548,7 +548,7 @@ const std::vector<FunctionInfo>& functions()
         {62, "pdfsim_lobe_state_sanitize", "direction_estimator", kRel, kUnitFloor, all_rows},
         {63, "pdfsim_lobe_state_update", "direction_estimator", kRel, kUnitFloor, all_rows},
         {64, "pdfsim_moving_light_factor", "direction_estimator", kRel, kUnitFloor, all_rows},
-        {65, "pdfsim_lobe_state_reduce", "direction_estimator", kRel, kUnitFloor, all_rows},
+        {65, "pdfsim_lobe_state_reduce, _cap", "direction_estimator", kRel, kUnitFloor, all_rows},
         {66, "pdfsim_lobe_state_to_vmf", "direction_estimator", kRel, kUnitFloor, all_rows},
         {67, "pdfsim_lobe_pack_weight", "direction_estimator", kRel, kRelOnly, all_rows},
         {68, "pdfsim_lobe_unpack_weight", "direction_estimator", kRel, kRelOnly, all_rows},
@@ -585,6 +585,7 @@ const std::vector<FunctionInfo>& functions()
         {99, "pdfsim_reprojected_pixel", "temporal helpers", kRel, kRelOnly, all_rows},
         {100, "pdfsim_temporal_surface_match", "temporal helpers", kRel, kRelOnly, all_rows},
         {101, "pdfsim_temporal_search_offset", "temporal helpers", kRel, kRelOnly, all_rows},
+        {102, "pdfsim_spatial_resampling_packed, _with_lobe", "stages", kRel, kUnitFloor, all_rows},
     };
     return list;
 }

@@ -8,8 +8,12 @@
 # Their main() calls every function of the header (uses/<header>.inc, written once in the
 # portable subset) so that glslang, which drops uncalled functions, emits all of them and spirv-val
 # sees them. The stage headers get the minimal bridge (minimal_bridge.h before,
-# minimal_bridge_bodies.h after). A compile or validation failure fails the build; the ctest case
-# shaders.header_spirv_built checks that every .spv is there.
+# minimal_bridge_bodies.h after), and a third variant:
+#   packed      as entry, with #define PDFSIM_BRIDGE_PACKED_LOBES 1 (the spatial stage reads the
+#               neighbours' 4-byte lobe states, bridge.h) and without the body of
+#               pdfsim_bridge_load_lobe_state, which that option does not need.
+# A compile or validation failure fails the build; the ctest case shaders.header_spirv_built checks
+# that every .spv is there.
 
 set(_pdfsim_hdr_headers
     platform math packing rng params reservoir vmf direction_estimator heuristics
@@ -28,24 +32,31 @@ set(_all_spv "")
 set(_all_targets "")
 
 foreach(_h IN LISTS _pdfsim_hdr_headers)
-    foreach(_variant entry standalone)
+    set(_variants entry standalone)
+    if(_h IN_LIST _pdfsim_hdr_bridge_headers)
+        list(APPEND _variants packed)
+    endif()
+    foreach(_variant IN LISTS _variants)
         foreach(_lang GLSL HLSL)
             if(_lang STREQUAL "GLSL")
                 set(_ext comp)
-                if(_variant STREQUAL "entry")
+                if(NOT _variant STREQUAL "standalone")
                     set(PDFSIM_TEST_LANG_INCLUDE "#include \"pdfsim/pdfsim.glsl\"")
                 else()
                     set(PDFSIM_TEST_LANG_INCLUDE "#define PDFSIM_LANG_GLSL 1")
                 endif()
             else()
                 set(_ext hlsl)
-                if(_variant STREQUAL "entry")
+                if(NOT _variant STREQUAL "standalone")
                     set(PDFSIM_TEST_LANG_INCLUDE "#include \"pdfsim/pdfsim.hlsli\"")
                 else()
                     set(PDFSIM_TEST_LANG_INCLUDE "#define PDFSIM_LANG_HLSL 1")
                 endif()
             endif()
-            if(_h IN_LIST _pdfsim_hdr_bridge_headers)
+            if(_variant STREQUAL "packed")
+                set(PDFSIM_TEST_PRE "#define PDFSIM_BRIDGE_PACKED_LOBES 1\n#define PDFSIM_TEST_OMIT_pdfsim_bridge_load_lobe_state 1\n#include \"minimal_bridge.h\"")
+                set(PDFSIM_TEST_POST "#include \"minimal_bridge_bodies.h\"")
+            elseif(_h IN_LIST _pdfsim_hdr_bridge_headers)
                 set(PDFSIM_TEST_PRE "#include \"minimal_bridge.h\"")
                 set(PDFSIM_TEST_POST "#include \"minimal_bridge_bodies.h\"")
             else()
@@ -94,6 +105,8 @@ add_test(NAME shaders.header_spirv_built
         -P "${CMAKE_CURRENT_SOURCE_DIR}/check_spirv_built.cmake")
 set_tests_properties(shaders.header_spirv_built PROPERTIES LABELS cpu)
 
+set(_ext_GLSL comp)
+set(_ext_HLSL hlsl)
 # ---- ctest: a missing bridge body is an error that names the function ------------------------
 # The stage shader of each language is compiled once with every body (must succeed) and once
 # per bridge function with that body left out (must fail and name the function).
@@ -117,6 +130,18 @@ foreach(_lang GLSL HLSL)
                 -P "${CMAKE_CURRENT_SOURCE_DIR}/expect_missing_body.cmake")
         set_tests_properties(shaders.missing_bridge_body.${_lang_lower}.${_short} PROPERTIES LABELS cpu)
     endforeach()
+    # With PDFSIM_BRIDGE_PACKED_LOBES = 1 the packed load is required (and the unpacked one is not:
+    # the packed stage shader has no body for it and compiles, see the packed variant above).
+    add_test(NAME shaders.missing_bridge_body.${_lang_lower}.packed.load_packed_lobe_state
+        COMMAND "${CMAKE_COMMAND}"
+            "-DGLSLANG=${PDFSIM_GLSLANG_VALIDATOR}"
+            "-DLANG=${_lang}"
+            "-DSOURCE=${_gen}/packed_stages_${_lang_lower}.${_ext_${_lang}}"
+            "-DINCLUDE_DIRS=${CMAKE_CURRENT_SOURCE_DIR}|${PDFSIM_SHADER_INCLUDE_DIR}"
+            "-DFUNCTION=pdfsim_bridge_load_packed_lobe_state"
+            "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/missing_body_packed"
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/expect_missing_body.cmake")
+    set_tests_properties(shaders.missing_bridge_body.${_lang_lower}.packed.load_packed_lobe_state PROPERTIES LABELS cpu)
 endforeach()
 
 # ---- ctest: the uses/*.inc snippets call every public function of their header --------------

@@ -93,6 +93,17 @@ pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLo
 }
 #endif
 
+// With PDFSIM_BRIDGE_PACKED_LOBES = 1 the stages read this one instead of the one above (the packed
+// header tests leave the one above out, so that they prove it is not needed then).
+#ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_load_packed_lobe_state
+pdfsim_bool pdfsim_bridge_load_packed_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimPackedLobeState) lobe)
+{
+    // Axis bits from the pixel, sharpness code 40, count (pixel.x & 7).
+    lobe.data = (pdfsim_uint(pixel.x * 37 + pixel.y) & 0xfffffu) | (40u << 20) | ((pdfsim_uint(pixel.x) & 7u) << 27);
+    return pixel.y >= 0;
+}
+#endif
+
 #ifndef PDFSIM_TEST_OMIT_pdfsim_bridge_motion_vector
 pdfsim_float3 pdfsim_bridge_motion_vector(pdfsim_int2 pixel, PdfsimBridgeSurface surface)
 {

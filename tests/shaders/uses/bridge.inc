@@ -15,7 +15,14 @@
     PdfsimReservoir r = pdfsim_reservoir_empty();
     PdfsimLobeState l = pdfsim_lobe_state_reset();
     acc_u += pdfsim_bridge_load_reservoir(px, r) ? 8u : 0u;
+#if PDFSIM_BRIDGE_PACKED_LOBES
+    PdfsimPackedLobeState pl;
+    pl.data = 0u;
+    acc_u += pdfsim_bridge_load_packed_lobe_state(px, pl) ? 16u : 0u;
+    acc_f += pdfsim_lobe_state_packed_count(pl);
+#else
     acc_u += pdfsim_bridge_load_lobe_state(px, l) ? 16u : 0u;
+#endif
     acc_f += r.W + l.count;
     acc_f += pdfsim_bridge_motion_vector(px, s).y;
     acc_u += pdfsim_bridge_load_history(px, r, l) ? 32u : 0u;

@@ -6,6 +6,7 @@
     pdfsim_lobe_state_update(s, pdfsim_float3(T_F(32), T_F(33), T_F(34)), T_F(35), T_F(36));
     pdfsim_float f = pdfsim_moving_light_factor(pdfsim_float3(T_F(37), T_F(38), T_F(39)), s.mean, T_F(40));
     pdfsim_lobe_state_reduce(s, f);
+    pdfsim_lobe_state_cap(s, T_F(45));
     PdfsimVmf l = pdfsim_lobe_state_to_vmf(s);
     pdfsim_uint w = pdfsim_lobe_pack_weight(s.weight);
     PdfsimPackedLobeState8 p8 = pdfsim_lobe_state_pack8(s);
