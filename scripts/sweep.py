@@ -5,7 +5,8 @@ Runs pdfsim_vulkan_gbuffer over scenes x methods x variants x visibility modes x
 bias-correction modes x sizes x seeds (the mode picks the set: scripts/sweep_plan.py), each run with
 --trace-reference against a reference cache shared by every run, keeps each run's record as
 OUT/runs/<key>.json (key = hash of the run's arguments; an existing record is not run again, so an
-interrupted sweep resumes), then writes
+interrupted sweep resumes; a rebuilt sample does not invalidate them: remove the records to rerun;
+each record names the binary by its SHA-1 in "sweep"), then writes
   OUT/sweep_<mode>.csv     one row per configuration, seeds pooled (columns: sweep_aggregate.py)
   OUT/series_<mode>.json   per-frame errors and error by pixel age (chart 3)
   OUT/timing_<mode>.csv    frame times of geometric, pdfsim and hybrid at equal rpp, repeated and
@@ -30,6 +31,7 @@ import argparse
 import concurrent.futures
 import datetime
 import glob
+import hashlib
 import json
 import os
 import resource
@@ -85,6 +87,8 @@ def parse_args(argv):
         if not (os.path.isfile(a.sample) and os.access(a.sample, os.X_OK)):
             ap.error("--sample: '%s' is not an executable file" % a.sample)
         a.sample = os.path.abspath(a.sample)
+        with open(a.sample, "rb") as f:  # which build made a record (keys name the arguments only)
+            a.sample_sha1 = hashlib.sha1(f.read()).hexdigest()[:16]
     a.out = os.path.abspath(a.out)
     if a.charts is None:
         same = os.path.realpath(a.out) == os.path.realpath(os.path.join(REPO, "results"))
@@ -170,6 +174,7 @@ def execute(run, args):
                           message, " ".join(cmd), out[-3000:], err[-3000:]))
         return False, wall, message
     rec["sweep"] = {"key": key, "run": run, "sample_args": sweep_plan.sample_args(run, "<reference-cache>"),
+                    "sample_sha1": args.sample_sha1,
                     "loadavg": list(load), "others_cores": others, "wall_s": wall, "cpus": os.cpu_count(),
                     "finished_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
     if is_picture(run):
