@@ -5,6 +5,8 @@
 // Define VGB_READ_ONLY before including it in raster stages (no stores there).
 // ============================================================================================
 #extension GL_GOOGLE_include_directive : require
+// The spatial pass reads the 4-byte lobe states as stored (pdfsim/bridge.h): set before the SDK.
+#define PDFSIM_BRIDGE_PACKED_LOBES 1
 #include "pdfsim/pdfsim.glsl"
 #include "scene_layout.h"
 #include "frame_constants.h"

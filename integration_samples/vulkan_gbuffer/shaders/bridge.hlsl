@@ -4,6 +4,8 @@
 // Included by every HLSL shader of the sample; the GLSL twin is bridge.glsl.
 // Define VGB_READ_ONLY before including it in raster stages (no stores there).
 // ============================================================================================
+// The spatial pass reads the 4-byte lobe states as stored (pdfsim/bridge.h): set before the SDK.
+#define PDFSIM_BRIDGE_PACKED_LOBES 1
 #include "pdfsim/pdfsim.hlsli"
 #include "scene_layout.h"
 #include "frame_constants.h"

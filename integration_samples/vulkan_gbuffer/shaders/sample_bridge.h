@@ -233,11 +233,13 @@ pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimRes
     return true;
 }
 
-pdfsim_bool pdfsim_bridge_load_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimLobeState) lobe)
+// The spatial pass reads each neighbour's 4-byte lobe state as stored (PDFSIM_BRIDGE_PACKED_LOBES,
+// set in bridge.glsl / bridge.hlsl): the stage decodes the comparison lobe straight from the bits.
+pdfsim_bool pdfsim_bridge_load_packed_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimPackedLobeState) lobe)
 {
-    lobe = pdfsim_lobe_state_reset();
+    lobe.data = 0u;
     if (pixel.x < 0 || pixel.y < 0 || pdfsim_uint(pixel.x) >= vgb_width() || pdfsim_uint(pixel.y) >= vgb_height()) return false;
-    lobe = vgb_lobe_unpack(g_lobes[vgb_pixel_index(pdfsim_uint2(pixel))]);
+    lobe = g_lobes[vgb_pixel_index(pdfsim_uint2(pixel))];
     return true;
 }
 
