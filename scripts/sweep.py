@@ -180,7 +180,7 @@ def execute(run, args):
     if is_picture(run):
         pic = os.path.join(args.out, "pictures", key)
         os.makedirs(pic, exist_ok=True)
-        for name in ("beauty.exr", "reference.exr"):
+        for name in ("beauty.f32", "reference.f32"):
             if os.path.exists(os.path.join(work, name)):
                 shutil.copyfile(os.path.join(work, name), os.path.join(pic, name))
     _write_atomic(os.path.join(args.out, "runs", key + ".json"), json.dumps(rec, sort_keys=True, separators=(",", ":")))

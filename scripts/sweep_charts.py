@@ -19,7 +19,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import sweep_exr  # noqa: E402
 import sweep_plan  # noqa: E402
 
 COLORS = {"none": "0.55", "geometric": "tab:blue", "material": "tab:green", "lin": "tab:purple",
@@ -229,19 +228,34 @@ def _crop_window(scene, ref_lum):
     return y, x, ch, cw
 
 
+def _read_f32(path, run):
+    """[h, w, 3] float32 linear RGB from the sample's raw beauty.f32 / reference.f32 (float32 RGBA
+    rows, top first; the size is the run's)."""
+    h, w = int(run["height"]), int(run["width"])
+    a = np.fromfile(path, dtype="<f4")
+    if a.size != h * w * 4:
+        raise ValueError("%s: %d floats, expected %d x %d x 4" % (path, a.size, h, w))
+    return a.reshape(h, w, 4)[..., :3]
+
+
+def _luminance(rgb):
+    """Rec. 709 luminance, as pdfsim_luminance."""
+    return 0.2126 * rgb[..., 0] + 0.7152 * rgb[..., 1] + 0.0722 * rgb[..., 2]
+
+
 def chart_pictures(pictures, base, rpp=1.0):
-    """pictures: [(run, folder with beauty.exr and reference.exr)]."""
+    """pictures: [(run, folder with beauty.f32 and reference.f32)]."""
     have = {}
     for run, folder in pictures:
-        b, r = os.path.join(folder, "beauty.exr"), os.path.join(folder, "reference.exr")
+        b, r = os.path.join(folder, "beauty.f32"), os.path.join(folder, "reference.f32")
         if run["rpp"] == rpp and os.path.exists(b) and os.path.exists(r):
-            have.setdefault(run["scene"], {})[run["method"]] = (b, r)
+            have.setdefault(run["scene"], {})[run["method"]] = (b, r, run)
     scenes = [s for s in ("contact", "glossy") if s in have]
     methods = [m for m in sweep_plan.METHODS if any(m in have[s] for s in scenes)]
     if not scenes:
-        # The EXRs are not committed: a fresh checkout's --charts-only keeps the committed chart.
+        # The raw images are not committed: a fresh checkout's --charts-only keeps the committed chart.
         if all(os.path.exists("%s.%s" % (base, ext)) for ext in ("png", "svg")):
-            print("note: no picture EXRs under the sweep's pictures/; kept %s.png|svg as they are" % base)
+            print("note: no picture images under the sweep's pictures/; kept %s.png|svg as they are" % base)
             return []
         fig, ax = plt.subplots(figsize=(5, 2))
         _empty(ax, "picture runs")
@@ -251,10 +265,10 @@ def chart_pictures(pictures, base, rpp=1.0):
                              layout="constrained")
     for si, scene in enumerate(scenes):
         first = next(iter(have[scene].values()))
-        ref = sweep_exr.read_rgb(first[1])
-        ref_lum = sweep_exr.luminance(ref)
+        ref = _read_f32(first[1], first[2])
+        ref_lum = _luminance(ref)
         y, x, ch, cw = _crop_window(scene, ref_lum)
-        errs = {m: sweep_exr.luminance(sweep_exr.read_rgb(have[scene][m][0])) - ref_lum for m in methods if m in have[scene]}
+        errs = {m: _luminance(_read_f32(have[scene][m][0], have[scene][m][2])) - ref_lum for m in methods if m in have[scene]}
         scale = float(np.percentile(np.abs(np.concatenate([e.ravel() for e in errs.values()])), 99)) or 1.0
         ax = axes[0][2 * si]
         ax.imshow(_tonemap(ref[y:y + ch, x:x + cw]), interpolation="nearest")
@@ -269,7 +283,7 @@ def chart_pictures(pictures, base, rpp=1.0):
                 _empty(a_crop, m)
                 _empty(a_err, m)
                 continue
-            img = sweep_exr.read_rgb(have[scene][m][0])
+            img = _read_f32(have[scene][m][0], have[scene][m][2])
             a_crop.imshow(_tonemap(img[y:y + ch, x:x + cw]), interpolation="nearest")
             a_crop.set_title("%s, %g rpp" % (m, rpp), fontsize=8)
             im = a_err.imshow(errs[m], cmap="RdBu_r", vmin=-scale, vmax=scale, interpolation="nearest")

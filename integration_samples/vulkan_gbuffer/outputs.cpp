@@ -11,10 +11,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 
 namespace vgb {
+
+void write_raw_f32(const std::string& path, const ImageRGBA& im) {
+    static_assert(sizeof(float) == 4, "float32");
+    const uint16_t probe = 1;
+    if (*reinterpret_cast<const uint8_t*>(&probe) != 1) throw std::runtime_error(path + ": raw float32 output assumes a little-endian host");
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(im.rgba.data()), std::streamsize(im.rgba.size() * sizeof(float)));
+    if (!f) throw std::runtime_error("cannot write " + path);
+}
 
 void write_exr(const std::string& path, const ImageRGBA& im) {
     try {

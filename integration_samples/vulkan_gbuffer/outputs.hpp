@@ -28,6 +28,11 @@ void write_png(const std::string& path, const ImageRGBA& image, float exposure =
 // for colour maps such as signed_error.png. NaN and Inf are magenta.
 void write_png_display(const std::string& path, const ImageRGBA& image);
 
+// The same floats as write_exr, raw: little-endian float32 RGBA, rows top first, no header (the
+// size is in record.json). For scripts that need linear values and have no EXR library
+// (scripts/sweep_charts.py reads it with numpy.fromfile). Throws std::runtime_error naming the file.
+void write_raw_f32(const std::string& path, const ImageRGBA& image);
+
 // Count of NaN or Inf floats in the image (every channel).
 size_t count_non_finite(const ImageRGBA& image);
 

@@ -349,6 +349,9 @@ int run(const Options& o) {
         // of the glossy mask (normal.exr: shading normal, roughness in a).
         non_finite += count_non_finite(trace_reference);
         save("reference", trace_reference, 1.0f);
+        // Linear beauty and reference as raw float32 for scripts without an EXR reader (sweep charts).
+        write_raw_f32((out / "beauty.f32").string(), beauty);
+        write_raw_f32((out / "reference.f32").string(), trace_reference);
         TraceFrameImages ti;
         ti.beauty = beauty.rgba.data();
         ti.reference = trace_reference.rgba.data();
