@@ -60,7 +60,9 @@ inline std::string validate_params(const PdfsimParams& p)
     if (!finite(p.temporal_normal_threshold) || p.temporal_normal_threshold < -1.0f || p.temporal_normal_threshold > 1.0f)
         return "temporal_normal_threshold must be a cosine in [-1, 1]";
     if (!finite(p.temporal_depth_threshold)) return "temporal_depth_threshold must be finite (<= 0 turns the depth test off)";
-    if (p.reserved2 != 0u || p.reserved3 != 0u) return "reserved2 and reserved3 must be 0";
+    if (!finite(p.visibility_change_factor) || p.visibility_change_factor < 0.0f || p.visibility_change_factor > 1.0f)
+        return "visibility_change_factor must be in [0, 1] (1 turns the visibility-change reduction off)";
+    if (p.reserved3 != 0u) return "reserved3 must be 0";
     return std::string();
 }
 

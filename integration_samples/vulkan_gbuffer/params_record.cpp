@@ -1,5 +1,5 @@
 // params_record.cpp - see params_record.hpp. One line per field of pdfsim/params.h, in its order
-// (reserved2/3 included). The static_assert catches a size change; a field that takes a reserved
+// (reserved3 included). The static_assert catches a size change; a field that takes a reserved
 // slot keeps the size, so rename that line here when it happens.
 #include "params_record.hpp"
 
@@ -38,7 +38,7 @@ nlohmann::json params_json(const pdfsim::PdfsimParams& p) {
     j["temporal_search_radius"] = p.temporal_search_radius;
     j["temporal_normal_threshold"] = p.temporal_normal_threshold;
     j["temporal_depth_threshold"] = p.temporal_depth_threshold;
-    j["reserved2"] = p.reserved2;
+    j["visibility_change_factor"] = p.visibility_change_factor;
     j["reserved3"] = p.reserved3;
     return j;
 }

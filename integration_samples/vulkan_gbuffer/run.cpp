@@ -151,6 +151,7 @@ int run(const Options& o) {
     if (o.hybrid_count) params.hybrid_count = *o.hybrid_count == "reservoir" ? PDFSIM_HYBRID_COUNT_RESERVOIR : PDFSIM_HYBRID_COUNT_LOBE;
     if (o.n0) params.hybrid_count_scale = *o.n0;
     if (o.moving_light_lambda) params.moving_light_lambda = *o.moving_light_lambda;
+    if (o.visibility_change_factor) params.visibility_change_factor = *o.visibility_change_factor;
     if (o.estimator_cap) params.estimator_cap = *o.estimator_cap;
     if (o.history_cap) params.history_cap = *o.history_cap;
     if (o.alpha) params.vmf_alpha = *o.alpha;

@@ -5,7 +5,7 @@
 // padding rules involved. include/pdfsim/pdfsim.hpp checks sizes and offsets with
 // static_assert and tests/gpu_parity reads a PdfsimParams back on the GPU field by field.
 // PdfsimParams is 128 bytes: exactly the push-constant minimum of Vulkan (no field may be added
-// without removing one; reserved2/3 are the free slots).
+// without removing one; reserved3 is the free slot).
 #ifndef PDFSIM_PARAMS_H
 #define PDFSIM_PARAMS_H
 #include "platform.h"
@@ -110,8 +110,16 @@ struct PdfsimParams
     pdfsim_float temporal_depth_threshold;   // relative; accept when |d_expected - d_prev| <= it * max(both), with
                                     // d_expected = linear depth + motion.z (pdfsim_bridge_motion_vector); <= 0 turns
                                     // the depth test off (pdfsim_accept_geometric); 0.1 [RTXDI temporal default]
-    pdfsim_uint reserved2;          // keep the size a multiple of 16 bytes (128, Vulkan's push-constant minimum); write 0
-    pdfsim_uint reserved3;
+    pdfsim_float visibility_change_factor;  // in [0, 1]; default 1 (off: the talk's behaviour, no extra ray). With
+                                    // visibility reuse on, when the merged history's light sample was visible for the
+                                    // previous frame (its W > 0) but is occluded now at the current surface, the
+                                    // pixel's visibility changed: the lobe history (count and weight sum) is scaled by
+                                    // it before this frame's update, so the hybrid's blend falls back to the geometric
+                                    // test; 0 restarts the count (1 after the update, c = 0). One shadow ray per pixel
+                                    // whose history has such a sample, none extra when bias correction already traced
+                                    // it [design model; measured on the sample, docs/results.md "Stability where the
+                                    // methods fail"]
+    pdfsim_uint reserved3;          // keep the size 128 bytes (Vulkan's push-constant minimum); write 0
 };
 
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
@@ -168,7 +176,7 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.temporal_search_radius = 1u;
     p.temporal_normal_threshold = 0.5f;
     p.temporal_depth_threshold = 0.1f;
-    p.reserved2 = 0u;
+    p.visibility_change_factor = 1.0f;
     p.reserved3 = 0u;
     return p;
 }

@@ -167,6 +167,10 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 //    light pose;
 //  - with bias correction (pdfsim_bias_correction_active) the weights see the conservative
 //    visibility of the samples they evaluate, at most 2 rays, counted in shadow_rays;
+//  - visibility change (p.visibility_change_factor < 1 with visibility reuse): a history sample
+//    with W > 0 that is occluded now at the current surface scales the lobe history by the factor
+//    (pdfsim_lobe_state_reduce, after the cap and the moving-light reduction); one ray, counted in
+//    shadow_rays, shared with the bias correction's when that one already tests the same sample;
 //  - the lobe state advances with this frame's estimator sample (pdfsim_lobe_state_update).
 // Uses the temporal random stream.
 PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, PdfsimBridgeSurface surface,
@@ -249,12 +253,30 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
         took_history = pdfsim_reservoir_combine(r, h, th_c, wh, mh, pdfsim_rng_next(rng));
         pdfsim_reservoir_finalize(r, 1.0f);
     }
+    // Visibility change (p.visibility_change_factor < 1, visibility reuse on): the history's sample
+    // was visible for the previous frame (W > 0: visibility reuse zeroes occluded samples) and could
+    // light this surface (th_c > 0), so whether it is occluded here now tells whether the pixel's
+    // visibility changed. The ray is the same one the bias correction below traces when it keeps
+    // the history's sample, so it is traced once and shared.
+    pdfsim_float vis_factor = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f);
+    pdfsim_bool vis_test = vis_factor < 1.0f && p.visibility_reuse != 0u && h_has && h.W > 0.0f && th_c > 0.0f;
+    pdfsim_bool history_visible = true;
+    pdfsim_bool history_traced = false;
     // Bias correction: the output holds a sample visible here (the history's may not be).
     if (corrected && took_history && pdfsim_reservoir_has_sample(r))
     {
         res.shadow_rays += 1u;
-        if (!pdfsim_bridge_visible_conservative(surface, r.light_id, r.light_uv, false)) r.W = 0.0f;
+        history_visible = pdfsim_bridge_visible_conservative(surface, r.light_id, r.light_uv, false);
+        history_traced = true;
+        if (!history_visible) r.W = 0.0f;
     }
+    if (vis_test && !history_traced)
+    {
+        res.shadow_rays += 1u;
+        history_visible = pdfsim_bridge_visible_conservative(surface, h.light_id, h.light_uv, false);
+    }
+    // Reduce before the update (as the moving-light factor): this frame's sample then counts in full.
+    if (vis_test && !history_visible) pdfsim_lobe_state_reduce(res.lobe, vis_factor);
     res.reservoir = r;
     pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);
     return res;

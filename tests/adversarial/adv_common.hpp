@@ -374,7 +374,7 @@ inline pdfsim::PdfsimParams adversarial_params(Rng& r)
     else if (r.coin(0.1)) p.temporal_search_radius = any_uint(r);
     f(p.temporal_normal_threshold);
     f(p.temporal_depth_threshold);
-    if (r.coin(0.1)) p.reserved2 = r.u32();
+    f(p.visibility_change_factor);
     if (r.coin(0.1)) p.reserved3 = r.u32();
     return p;
 }

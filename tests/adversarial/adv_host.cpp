@@ -64,7 +64,8 @@ bool documented_valid(const PdfsimParams& p)
            p.estimator_sample <= PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT &&
            p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS && fin(p.temporal_normal_threshold) &&
            p.temporal_normal_threshold >= -1.0f && p.temporal_normal_threshold <= 1.0f && fin(p.temporal_depth_threshold) &&
-           p.reserved2 == 0u && p.reserved3 == 0u;
+           fin(p.visibility_change_factor) && p.visibility_change_factor >= 0.0f && p.visibility_change_factor <= 1.0f &&
+           p.reserved3 == 0u;
 }
 
 }  // namespace
@@ -96,6 +97,7 @@ TEST_CASE("adversarial: validate_params accepts the defaults and in-range variat
         p.temporal_search_radius = rng.below(PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS + 1u);
         p.temporal_normal_threshold = float(2.0 * rng.uniform() - 1.0);
         p.temporal_depth_threshold = float(2.0 * rng.uniform() - 0.5);
+        p.visibility_change_factor = float(rng.uniform());
         p.frame_index = rng.u32();
         p.viewport_width = rng.u32();
         p.viewport_height = rng.u32();
@@ -124,6 +126,7 @@ TEST_CASE("adversarial: validate_params rejects out-of-range enum, count and ran
         ADV_BAD_F(spatial_radius, 0x3f000000u /* 0.5 */), ADV_BAD_F(spatial_radius, 0x80000000u /* -0 */),
         ADV_BAD_U(temporal_search_radius, 3u), ADV_BAD_U(temporal_search_radius, 0xffffffffu),
         ADV_BAD_F(temporal_normal_threshold, 0x3fc00000u /* 1.5 */), ADV_BAD_F(temporal_normal_threshold, 0xbf800001u /* -1 - ulp */),
+        ADV_BAD_F(visibility_change_factor, 0x3f800001u /* 1 + ulp */), ADV_BAD_F(visibility_change_factor, 0xbf800000u /* -1 */),
     });
 }
 
@@ -135,19 +138,18 @@ TEST_CASE("adversarial: validate_params rejects NaN and Inf in every float field
         ADV_NONFINITE(vmf_alpha), ADV_NONFINITE(vmf_beta), ADV_NONFINITE(hard_threshold),
         ADV_NONFINITE(hybrid_count_scale), ADV_NONFINITE(estimator_cap), ADV_NONFINITE(moving_light_lambda),
         ADV_NONFINITE(history_cap), ADV_NONFINITE(spatial_radius), ADV_NONFINITE(temporal_normal_threshold),
-        ADV_NONFINITE(temporal_depth_threshold),
+        ADV_NONFINITE(temporal_depth_threshold), ADV_NONFINITE(visibility_change_factor),
     });
 }
 
 // docs/api.md documents large_sharpness_approx and visibility_reuse as 0/1, and params.h says
-// "write 0" for the reserved words.
+// "write 0" for the reserved word.
 TEST_CASE("adversarial: validate_params rejects 0/1 fields outside {0, 1} and non-zero reserved words", "[adversarial][host]")
 {
     expect_rejected({
         ADV_BAD_U(large_sharpness_approx, 2u), ADV_BAD_U(large_sharpness_approx, 0xffffffffu),
         ADV_BAD_U(visibility_reuse, 2u), ADV_BAD_U(visibility_reuse, 0xffffffffu),
         ADV_BAD_U(bias_correction, 2u), ADV_BAD_U(bias_correction, 0xffffffffu),
-        ADV_BAD_U(reserved2, 1u), ADV_BAD_U(reserved2, 0xffffffffu),
         ADV_BAD_U(reserved3, 1u), ADV_BAD_U(reserved3, 0x80000000u),
     });
 }

@@ -465,6 +465,7 @@ TEST_CASE("adversarial: params.h defaults", "[adversarial][params]")
     CHECK(p.estimator_cap <= PDFSIM_LOBE_MAX_COUNT - 1.0f);
     CHECK(p.bias_correction == PDFSIM_BIAS_CORRECTION_OFF);
     CHECK(p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS);
-    CHECK(p.reserved2 == 0u);
+    CHECK(p.visibility_change_factor >= 0.0f);
+    CHECK(p.visibility_change_factor <= 1.0f);
     CHECK(p.reserved3 == 0u);
 }

@@ -392,10 +392,13 @@ PdfsimTemporalResult run_temporal(StageChecks& F, adv::Rng& rng, const PdfsimPar
             ADV_EXPECT(F_main, std::abs(res.previous_pixel.x - cx) <= r + 0.5 && std::abs(res.previous_pixel.y - cy) <= r + 0.5,
                        "previous_pixel farther than the search radius from the reprojected pixel" + in());
     }
-    // Bias correction: at most 2 conservative rays, all counted, none without the correction.
+    // Bias correction: at most 2 conservative rays, all counted; without it at most the one ray of
+    // the visibility-change test (visibility_change_factor < 1 with visibility reuse), else none.
+    const bool vis_change = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f) < 1.0f && p.visibility_reuse != 0u;
     ADV_EXPECT(F.temp_calls,
-               c.visible_conservative == res.shadow_rays && res.shadow_rays <= (pdfsim_bias_correction_active(p) ? 2u : 0u),
-               "bias-correction rays" + in());
+               c.visible_conservative == res.shadow_rays &&
+                   res.shadow_rays <= (pdfsim_bias_correction_active(p) ? 2u : (vis_change ? 1u : 0u)),
+               "bias-correction and visibility-change rays" + in());
     return res;
 }
 

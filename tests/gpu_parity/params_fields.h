@@ -33,5 +33,5 @@
     PARAMS_STORE((O) + 27u, (P).temporal_search_radius); \
     PARAMS_STORE((O) + 28u, PARAMS_BITS((P).temporal_normal_threshold)); \
     PARAMS_STORE((O) + 29u, PARAMS_BITS((P).temporal_depth_threshold)); \
-    PARAMS_STORE((O) + 30u, (P).reserved2); \
+    PARAMS_STORE((O) + 30u, PARAMS_BITS((P).visibility_change_factor)); \
     PARAMS_STORE((O) + 31u, (P).reserved3)

@@ -219,6 +219,8 @@ PDFSIM_FUNC PdfsimParams parity_stage_params(pdfsim_uint row)
     p.temporal_search_radius = (b >> 23u) & 3u;  // 3 tests the clamp
     pdfsim_uint dt = (b >> 25u) & 3u;
     p.temporal_depth_threshold = dt == 0u ? 0.1f : (dt == 1u ? 0.02f : (dt == 2u ? 0.0f : 0.5f));
+    pdfsim_uint vc = (b >> 27u) & 3u;  // 1: off (the talk's behaviour); 0, 0.5, 0.25: the visibility-change reduction
+    p.visibility_change_factor = vc == 0u ? 1.0f : (vc == 1u ? 0.0f : (vc == 2u ? 0.5f : 0.25f));
     return p;
 }
 PDFSIM_FUNC pdfsim_uint2 parity_stage_pixel(pdfsim_uint row)
@@ -353,7 +355,7 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_U(o + 27u, p.temporal_search_radius);
         PARITY_STORE_X(o + 28u, p.temporal_normal_threshold);
         PARITY_STORE_X(o + 29u, p.temporal_depth_threshold);
-        PARITY_STORE_U(o + 30u, p.reserved2);
+        PARITY_STORE_X(o + 30u, p.visibility_change_factor);
         PARITY_STORE_U(o + 31u, p.reserved3);
         break;
     }

@@ -49,6 +49,7 @@ struct State
     std::function<float(const PdfsimBridgeSurface&, pdfsim_uint, bool)> target;
     std::function<glm::vec3(pdfsim_uint, pdfsim_float2, bool)> light_point;  // (id, uv, previous_frame)
     bool visible = true;
+    int conservative_rays = 0;  // calls of pdfsim_bridge_visible_conservative (the stages' counted rays)
     std::function<bool(pdfsim_int2, PdfsimReservoir&)> reservoir;
     std::function<bool(pdfsim_int2, PdfsimLobeState&)> lobe;
 };
@@ -131,6 +132,7 @@ pdfsim_float3 pdfsim_bridge_sample_vector(PdfsimBridgeSurface surface, pdfsim_ui
 pdfsim_bool pdfsim_bridge_visible(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2) { return state().visible; }
 pdfsim_bool pdfsim_bridge_visible_conservative(PdfsimBridgeSurface, pdfsim_uint, pdfsim_float2, pdfsim_bool)
 {
+    state().conservative_rays += 1;
     return state().visible;
 }
 pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PdfsimReservoir& reservoir) { return state().reservoir(pixel, reservoir); }
@@ -381,6 +383,90 @@ TEST_CASE("stage contracts: the temporal merge reduces the history lobe by the l
         std::printf("[stage contracts] moving light, %-36s f = %.6f, count %.6f, weight %.6f\n", c.name, f, double(r.lobe.count),
                     double(r.lobe.weight));
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Temporal merge: the visibility-change reduction (params.h visibility_change_factor). The history
+// reservoir's sample was visible for the previous frame (W = 1 > 0 with visibility reuse); the
+// bridge answers every shadow ray with `visible`. History lobe count 10, weight 8, this frame's
+// estimator weight 0 and lambda 0 (no moving-light reduction), so the update only adds 1 to the
+// count. Expected: occluded now -> count 10 f + 1, weight 8 f, exactly one ray (counted in
+// shadow_rays and seen by the bridge); visible now -> count 11, weight 8, the one ray; factor 1
+// (the talk's behaviour), visibility reuse off, or a history W of 0 -> untouched and no ray. With
+// bias correction RAY_TRACED the history's sample is the one kept (the current reservoir is empty),
+// so the correction's ray is the test: no ray beyond what factor 1 traces. Mutations caught (see the
+// report): the test dropped (count 11), the ray not counted, the factor applied after the update.
+// ---------------------------------------------------------------------------------------------
+TEST_CASE("stage contracts: the temporal merge shortens the lobe where the history's sample became occluded", "[stages][cpu]")
+{
+    reset_state();
+    struct Case
+    {
+        const char* name;
+        float factor;
+        bool visible_now;
+        pdfsim_uint visibility_reuse;
+        float history_w;
+        pdfsim_uint bias_correction;
+        bool current_empty;
+        double expect_f;  // the factor the lobe must be scaled by
+        pdfsim_uint expect_rays;
+    };
+    const Case cases[] = {
+        {"occluded now, factor 0", 0.0f, false, 1u, 1.0f, PDFSIM_BIAS_CORRECTION_OFF, false, 0.0, 1u},
+        {"occluded now, factor 0.5", 0.5f, false, 1u, 1.0f, PDFSIM_BIAS_CORRECTION_OFF, false, 0.5, 1u},
+        {"visible now, factor 0", 0.0f, true, 1u, 1.0f, PDFSIM_BIAS_CORRECTION_OFF, false, 1.0, 1u},
+        {"occluded now, factor 1 (off)", 1.0f, false, 1u, 1.0f, PDFSIM_BIAS_CORRECTION_OFF, false, 1.0, 0u},
+        {"occluded now, no visibility reuse", 0.0f, false, 0u, 1.0f, PDFSIM_BIAS_CORRECTION_OFF, false, 1.0, 0u},
+        {"history W 0 (was occluded)", 0.0f, false, 1u, 0.0f, PDFSIM_BIAS_CORRECTION_OFF, false, 1.0, 0u},
+        {"occluded now, factor 0.5, ray traced", 0.5f, false, 1u, 1.0f, PDFSIM_BIAS_CORRECTION_RAY_TRACED, true, 0.5, 1u},
+        {"occluded now, factor 1, ray traced", 1.0f, false, 1u, 1.0f, PDFSIM_BIAS_CORRECTION_RAY_TRACED, true, 1.0, 1u},
+    };
+    for (pdfsim_uint norm : {PDFSIM_NORMALIZATION_INV_M, PDFSIM_NORMALIZATION_PAIRWISE})
+        for (const Case& c : cases)
+        {
+            state().visible = c.visible_now;
+            state().conservative_rays = 0;
+            PdfsimParams p = base_params();
+            p.moving_light_lambda = 0.0f;
+            p.normalization = norm;
+            p.visibility_change_factor = c.factor;
+            p.visibility_reuse = c.visibility_reuse;
+            p.bias_correction = c.bias_correction;
+            PdfsimReservoir current = pdfsim_reservoir_empty();
+            current.light_id = 100u;
+            current.light_uv = pdfsim_float2(0.5f, 0.5f);
+            current.target = 1.0f;
+            current.W = 1.0f;
+            current.M = 1.0f;
+            PdfsimTemporalHistory h;
+            h.found = true;
+            h.pixel = pdfsim_int2(4, 4);
+            h.surface = flat_surface(glm::vec3(0.0f));
+            h.reservoir = current;
+            h.reservoir.light_id = 101u;
+            h.reservoir.W = c.history_w;
+            h.reservoir.M = 5.0f;
+            h.lobe.mean = glm::vec3(0.0f, 0.0f, 0.9f);
+            h.lobe.weight = 8.0f;
+            h.lobe.count = 10.0f;
+            h.surfaces_loaded = 1u;
+            if (c.current_empty) current = pdfsim_reservoir_empty();
+            PdfsimTemporalInput in;
+            in.history_valid = true;
+            in.estimator_dir = glm::vec3(0.0f, 0.0f, 1.0f);
+            in.estimator_weight = 0.0f;
+            const PdfsimTemporalResult r = pdfsim_temporal_merge(current, flat_surface(glm::vec3(0.0f)), h, in, pdfsim_uint2(4u, 4u), p);
+            INFO(c.name << " (normalization " << norm << "): count " << r.lobe.count << " (expected " << 10.0 * c.expect_f + 1.0
+                        << "), weight " << r.lobe.weight << " (expected " << 8.0 * c.expect_f << "), shadow_rays " << r.shadow_rays
+                        << ", bridge rays " << state().conservative_rays << " (expected " << c.expect_rays << ")");
+            CHECK_FALSE(r.disoccluded);
+            CHECK(std::fabs(double(r.lobe.count) - (10.0 * c.expect_f + 1.0)) <= 1e-6 * (10.0 * c.expect_f + 1.0));
+            CHECK(std::fabs(double(r.lobe.weight) - 8.0 * c.expect_f) <= 1e-6 * 8.0);
+            CHECK(r.shadow_rays == c.expect_rays);
+            CHECK(state().conservative_rays == int(c.expect_rays));
+        }
+    reset_state();
 }
 
 // ---------------------------------------------------------------------------------------------
