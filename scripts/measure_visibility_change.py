@@ -1,0 +1,169 @@
+#!/usr/bin/python3
+"""Measures PdfsimParams.visibility_change_factor on the Vulkan sample: the fix on (factor 0) against
+off (factor 1, the talk's behaviour), geometric as the baseline, on the scenes of tests/stability_sample,
+with the numbers those tests compute (tests/stability_sample/test_moving.cpp, test_disocclusion.cpp):
+
+  - moving occluder (occluder_slide.json, 28 frames): SMAPE over the pixels whose reference changed,
+    pixel-weighted over frames 16..27 (masked_mean of smape_changed);
+  - moving light (moving_light.json, 30 frames): mean SMAPE over frames 16..29, lambda 1000 and 0;
+  - glossy pan (glossy_pan.json, 44 frames): glossy-pixel SMAPE during the pan (32..43) and the lag
+    (pan minus frames 20..27);
+  - cold start and disocclusion (disocclusion.json, 57 frames): the first frame whose SMAPE (mean over
+    the seeds) is within 10 % of the steady one (frames 24..31), and the revealed pixels' SMAPE at
+    ages 1, 2, 5, 15 from the age histogram (the same difference test_disocclusion.cpp takes).
+
+Usage: scripts/measure_visibility_change.py SAMPLE_EXE OUT_DIR [--factors 1,0] [--seeds 1,2]
+(VK_DRIVER_FILES is set to lavapipe unless already set). Writes OUT_DIR/summary.json and prints a table.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENES = os.path.join(HERE, "..", "tests", "stability_sample", "scenes")
+SIZE = ["--width", "96", "--height", "64"]
+REFERENCE_SAMPLES = "256"  # tests/stability_sample/stability_support.hpp kReferenceSamples
+
+
+def run(exe, out, scene, args, frames, seed, cache):
+    name = "_".join([scene.replace(".json", ""), "seed%d" % seed] + [a.strip("-").replace(" ", "") for a in args])
+    d = os.path.join(out, name)
+    rec = os.path.join(d, "record.json")
+    if not os.path.exists(rec):
+        cmd = [exe, "--scene", os.path.join(SCENES, scene)] + SIZE + ["--frames", str(frames), "--warmup", "0", "--seed", str(seed)]
+        cmd += args + ["--trace-reference", REFERENCE_SAMPLES, "--reference-cache", cache, "--out", d]
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if p.returncode != 0:
+            sys.exit("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stdout[-2000:]))
+    with open(rec) as f:
+        r = json.load(f)
+    return r
+
+
+def masked_mean(r, field, pixels, first, last):
+    s = n = 0.0
+    for f in r["trace"]["frames"]:
+        if first <= f["frame"] <= last and f[pixels] > 0:
+            s += f[field] * f[pixels]
+            n += f[pixels]
+    return s / n if n > 0 else -1.0
+
+
+def frame_mean(r, field, first, last):
+    v = [f[field] for f in r["trace"]["frames"] if first <= f["frame"] <= last]
+    return sum(v) / len(v)
+
+
+def mean(v):
+    return sum(v) / len(v)
+
+
+def se(v):
+    if len(v) < 2:
+        return 0.0
+    m = mean(v)
+    return (sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v)) ** 0.5
+
+
+def fmt(v):
+    return "%.4f +- %.4f" % (mean(v), se(v))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("exe")
+    ap.add_argument("out")
+    ap.add_argument("--factors", default="1,0")
+    ap.add_argument("--seeds", default="1,2")
+    a = ap.parse_args()
+    os.environ.setdefault("VK_DRIVER_FILES", "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
+    factors = a.factors.split(",")
+    seeds = [int(s) for s in a.seeds.split(",")]
+    cache = os.path.join(a.out, "reference_cache")
+    os.makedirs(cache, exist_ok=True)
+    modes = [("hybrid lobe N0=20", ["--method", "hybrid"]),
+             ("hybrid M N0=20 (talk)", ["--method", "hybrid", "--hybrid-count", "reservoir"]),
+             ("hybrid lobe N0=1", ["--method", "hybrid", "--n0", "1"]),
+             ("pdfsim (similarity alone)", ["--method", "pdfsim"])]
+    geo = ("geometric", ["--method", "geometric"])
+    summary = {}
+
+    def variants(with_similarity=True):
+        yield geo[0], geo[1]
+        for name, args in modes:
+            if not with_similarity and args == ["--method", "pdfsim"]:
+                continue
+            for fa in factors:
+                yield "%s f=%s" % (name, fa), args + ["--visibility-change-factor", fa]
+
+    print("== moving occluder: smape_changed, frames 16..27 (mean +- s.e. over seeds %s); minus geometric" % seeds)
+    occ = {}
+    for name, args in variants():
+        occ[name] = [masked_mean(run(a.exe, a.out, "occluder_slide.json", args, 28, s, cache), "smape_changed", "changed_pixels", 16, 27)
+                     for s in seeds]
+    for name, v in occ.items():
+        d = [x - g for x, g in zip(v, occ["geometric"])]
+        print("  %-34s %s   minus geometric %s%s" % (name, fmt(v), fmt(d), "" if mean(d) <= 2 * se(d) else "  (worse)"))
+    summary["occluder_smape_changed"] = occ
+
+    print("== moving light: mean smape frames 16..29; gain = lambda 0 minus lambda 1000 (paired by seed)")
+    ml = {}
+    for name, args in variants(False):
+        w = [frame_mean(run(a.exe, a.out, "moving_light.json", args, 30, s, cache), "smape", 16, 29) for s in seeds]
+        wo = [frame_mean(run(a.exe, a.out, "moving_light.json", args + ["--moving-light-lambda", "0"], 30, s, cache), "smape", 16, 29)
+              for s in seeds]
+        gain = [y - x for x, y in zip(w, wo)]
+        ml[name] = {"lambda1000": w, "lambda0": wo}
+        print("  %-34s lambda 1000 %s, lambda 0 %s, gain %s" % (name, fmt(w), fmt(wo), fmt(gain)))
+    summary["moving_light_smape"] = ml
+
+    print("== glossy pan: glossy smape during the pan (32..43), lag (pan - 20..27)")
+    gp = {}
+    for name, args in variants(False):
+        pan, lag = [], []
+        for s in seeds:
+            r = run(a.exe, a.out, "glossy_pan.json", args, 44, s, cache)
+            still = masked_mean(r, "smape_glossy", "glossy_pixels", 20, 27)
+            moving = masked_mean(r, "smape_glossy", "glossy_pixels", 32, 43)
+            pan.append(moving)
+            lag.append(moving - still)
+        gp[name] = {"pan": pan, "lag": lag}
+        print("  %-34s pan %s, lag %s" % (name, fmt(pan), fmt(lag)))
+    summary["glossy_pan"] = gp
+
+    print("== disocclusion: cold start (first frame within 10 % of steady 24..31), revealed smape at ages 1, 2, 5, 15")
+    dis = {}
+    for name, args in variants(False):
+        curves, revealed = [], []
+        for s in seeds:
+            r = run(a.exe, a.out, "disocclusion.json", args, 57, s, cache)
+            fr = r["trace"]["frames"]
+            curves.append([fr[f]["smape"] for f in range(32)])
+            rev = []
+            for age in range(1, 16):
+                y = r["trace"]["age"][age - 1]
+                x = fr[age - 1]
+                n = y["pixels"] - x["surface_pixels"]
+                rev.append((y["smape"] * y["pixels"] - x["smape"] * x["surface_pixels"]) / n)
+            revealed.append(rev)
+        curve = [mean([c[f] for c in curves]) for f in range(32)]
+        steady = mean(curve[24:32])
+        rec = next((f for f in range(32) if curve[f] <= 1.1 * steady), 32)
+        ages = {age: [rv[age - 1] for rv in revealed] for age in (1, 2, 5, 15)}
+        dis[name] = {"cold_recover_frame": rec, "steady": steady, "revealed": ages}
+        print("  %-34s cold start within 10 %% from frame %2d (steady %.4f); revealed %s" %
+              (name, rec, steady, ", ".join("age %d %s" % (k, fmt(v)) for k, v in ages.items())))
+    g = dis["geometric"]["revealed"]
+    for name, v in dis.items():
+        if name != "geometric":
+            worst = max(mean([x - y for x, y in zip(v["revealed"][k], g[k])]) for k in g)
+            print("  %-34s revealed minus geometric, worst of ages 1, 2, 5, 15: %+.4f" % (name, worst))
+    summary["disocclusion"] = dis
+    with open(os.path.join(a.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
