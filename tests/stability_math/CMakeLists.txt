@@ -7,3 +7,7 @@ pdfsim_add_catch_test(pdfsim_stability_math_tests LABEL cpu SOURCES
     test_few_samples.cpp
     test_young_pixels.cpp
     test_moving_light.cpp)
+if(TARGET pdfsim_stability_math_tests)
+    # vmf_reference.hpp: the Gauss-Legendre rule of tests/vmf, shared instead of written twice.
+    target_include_directories(pdfsim_stability_math_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/vmf")
+endif()

@@ -12,6 +12,8 @@
 #ifndef PDFSIM_TESTS_STABILITY_REFERENCE_HPP
 #define PDFSIM_TESTS_STABILITY_REFERENCE_HPP
 
+#include "vmf_reference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -123,40 +125,13 @@ inline double method_similarity(D3 mean_a, D3 mean_b)
 inline double method_acceptance(D3 mean_a, D3 mean_b) { return acceptance(method_similarity(mean_a, mean_b)); }
 
 // ---------------------------------------------------------------- quadrature on the sphere
-struct GaussLegendre
-{
-    std::vector<double> x, w;  // nodes and weights on [-1, 1]
-    explicit GaussLegendre(int n)
-    {
-        for (int i = 0; i < n; ++i)
-        {
-            double t = std::cos(kPi * (i + 0.75) / (n + 0.5));
-            double dp = 1.0;
-            for (int it = 0; it < 100; ++it)
-            {
-                double p0 = 1.0, p1 = t;
-                for (int j = 2; j <= n; ++j)
-                {
-                    double p2 = ((2.0 * j - 1.0) * t * p1 - (j - 1.0) * p0) / j;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n * (t * p1 - p0) / (t * t - 1.0);
-                double dt = p1 / dp;
-                t -= dt;
-                if (std::abs(dt) < 1e-16) break;
-            }
-            x.push_back(t);
-            w.push_back(2.0 / ((1.0 - t * t) * dp * dp));
-        }
-    }
-};
+// Gauss-Legendre nodes and weights: the rule tests/vmf already has (vmf_reference.hpp).
 // Integral of f over the unit sphere: `panels` equal Gauss-Legendre panels (8 nodes) in
 // mu = cos(theta) over [-1, 1] (an even count puts a panel edge at the equator), `n_phi`
 // trapezoid points in phi. For functions of mu alone pass n_phi = 1.
 inline double sphere_integral(const std::function<double(D3)>& f, int panels, int n_phi)
 {
-    static const GaussLegendre gl(8);
+    static const vmf_ref::GaussLegendre gl = vmf_ref::gauss_legendre(8);
     double sum = 0.0;
     double h = 2.0 / panels;
     for (int p = 0; p < panels; ++p)
