@@ -14,6 +14,8 @@
 #                                     # emits BufferBlock, which SPIR-V 1.4+ forbids)
 #       [COMPILERS GLSLANG|DXC|SLANG...]  # HLSL only; default GLSLANG (see below)
 #       [DXC_FLAGS <flag>...]         # appended to every DXC command, e.g. -Wall -WX
+#       [SHADER_MODEL <major>_<minor>]  # DXC's -T <stage>_<model>; default 6_0 (6_5 for
+#                                     # RayQuery, VK_KHR_ray_query)
 #       [SLANG_FLAGS <flag>...]       # appended to every Slang command
 #       [DEBUG_INFO])                 # source-level debug info (see below)
 #
@@ -35,8 +37,8 @@
 #
 # COMPILERS: every listed compiler builds the shader, so one call checks that an HLSL
 # shader compiles the way engines compile it. GLSLANG is glslangValidator. DXC is
-# Microsoft's DXC (SPIR-V for Vulkan: -T <stage>_6_0 -spirv -fspv-target-env=<env>, and
-# DXIL for D3D12: -T <stage>_6_0, each with -HV 2018 and -HV 2021; DXIL builds get
+# Microsoft's DXC (SPIR-V for Vulkan: -T <stage>_<SHADER_MODEL> -spirv -fspv-target-env=<env>, and
+# DXIL for D3D12: the same -T, each with -HV 2018 and -HV 2021; DXIL builds get
 # -Wno-ignored-attributes because they ignore [[vk::...]] attributes by design; the DXIL
 # is unsigned without libdxil.so, DXC's own validation still runs). SLANG is Slang
 # (-target spirv, -lang hlsl and -lang slang). DXC and SLANG need programs that take
@@ -163,7 +165,7 @@ endfunction()
 function(pdfsim_add_shader target)
     cmake_parse_arguments(PARSE_ARGV 1 arg
         "DEBUG_INFO"
-        "SOURCE;LANG;STAGE;ENTRY;OUTPUT"
+        "SOURCE;LANG;STAGE;ENTRY;OUTPUT;SHADER_MODEL"
         "DEFINES;INCLUDE_DIRS;TARGET_ENV;COMPILERS;DXC_FLAGS;SLANG_FLAGS")
 
     if(arg_UNPARSED_ARGUMENTS)
@@ -181,6 +183,11 @@ function(pdfsim_add_shader target)
         message(FATAL_ERROR "pdfsim_add_shader(${target}): a target of that name exists already")
     endif()
 
+    if(NOT arg_SHADER_MODEL)
+        set(arg_SHADER_MODEL 6_0)
+    elseif(NOT arg_SHADER_MODEL MATCHES "^6_[0-8]$")
+        message(FATAL_ERROR "pdfsim_add_shader(${target}): SHADER_MODEL is 6_0 .. 6_8, not '${arg_SHADER_MODEL}'")
+    endif()
     string(TOUPPER "${arg_LANG}" _lang)
     if(NOT _lang MATCHES "^(GLSL|HLSL)$")
         message(FATAL_ERROR "pdfsim_add_shader(${target}): LANG must be GLSL or HLSL, not '${arg_LANG}'")
@@ -359,7 +366,7 @@ function(pdfsim_add_shader target)
         if(_debug)
             list(REMOVE_ITEM _dxc_flags -WX)  # DXC warns that -Zi skips member functions' links
         endif()
-        set(_common -T "${_dxc_stage_${arg_STAGE}}_6_0" -E "${_entry}" ${_inc_args} ${_def_args} ${_dxc_flags})
+        set(_common -T "${_dxc_stage_${arg_STAGE}}_${arg_SHADER_MODEL}" -E "${_entry}" ${_inc_args} ${_def_args} ${_dxc_flags})
         foreach(_hv 2021 2018)
             set(_suffix "")
             if(_hv STREQUAL "2018")

@@ -10,6 +10,11 @@
 #        ${PDFSIM_TOOLS_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/pdfsim-tools}
 #     (CMake looks in the same place: cache variable PDFSIM_TOOLS_DIR). Test tooling
 #     only: the SDK and its installed package need neither compiler.
+#  3. a lavapipe with ray queries, for the Vulkan sample's ray-query tests: Debian 12's
+#     Mesa 22.3 has no VK_KHR_ray_query, bookworm-backports' Mesa 25.0 has. Its
+#     mesa-vulkan-drivers .deb is fetched by apt through a private configuration (the
+#     system's sources and packages stay as they are), checked, and only unpacked into
+#     the tools folder (lavapipe-rq/); the tests point VK_DRIVER_FILES at its ICD file.
 set -euo pipefail
 
 # --- 2. pinned compiler wheels -------------------------------------------------------
@@ -81,6 +86,68 @@ unpack("slangpy-0.43.1-*.whl", slang_dir, [
 EOF
 }
 
+# --- 3. lavapipe with ray queries (bookworm-backports, unpacked, not installed) --------
+# The pin: Mesa 25.0.7 as bookworm-backports served it on 2026-12-15, with the .deb's
+# sha256. apt checks every .deb against Debian's signed index anyway; should backports
+# have moved on to a newer build, that one is taken instead (said on stderr) and the
+# folder's VERSION file names it.
+lvp_version="25.0.7-2~bpo12+1"
+lvp_sha256="3899f1800424c60a05df5d6913076a526ca8fdbabec43672cd397563d1ca3263"
+lvp_dir="$tools_dir/lavapipe-rq"
+
+install_ray_query_driver() {
+    if [[ -f "$lvp_dir/.complete" ]]; then
+        return 0
+    fi
+    echo "install-deps.sh: fetching lavapipe with ray queries (Mesa $lvp_version, bookworm-backports) into $lvp_dir"
+    mkdir -p "$tools_dir"
+    local work
+    work="$(mktemp -d "$tools_dir/.download.XXXXXX")"
+    # shellcheck disable=SC2064
+    trap "rm -rf '$work'" RETURN
+    mkdir -p "$work/lists/partial" "$work/archives/partial"
+    echo "deb [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg] http://deb.debian.org/debian bookworm-backports main" \
+        > "$work/sources.list"
+    local apt_opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=/dev/null"
+                    -o "Dir::State::Lists=$work/lists" -o "Dir::Cache::Archives=$work/archives"
+                    -o "Dir::State::Status=/var/lib/dpkg/status" -o "APT::Sandbox::User=root")
+    if ! apt-get "${apt_opts[@]}" -qq update; then
+        echo "install-deps.sh: apt could not read bookworm-backports" >&2
+        return 1
+    fi
+    local version="$lvp_version"
+    if ! (cd "$work" && apt-get "${apt_opts[@]}" -qq download "mesa-vulkan-drivers=$version" 2>/dev/null); then
+        version="$(apt-cache "${apt_opts[@]}" madison mesa-vulkan-drivers | awk -F'|' '/backports/ {gsub(/ /, "", $2); print $2; exit}')"
+        if [[ -z "$version" ]] || ! (cd "$work" && apt-get "${apt_opts[@]}" -qq download "mesa-vulkan-drivers=$version"); then
+            echo "install-deps.sh: no mesa-vulkan-drivers in bookworm-backports" >&2
+            return 1
+        fi
+        echo "install-deps.sh: Mesa $lvp_version is no longer in bookworm-backports; took $version (apt checked it against the signed index)" >&2
+    fi
+    local deb
+    deb="$(ls "$work"/mesa-vulkan-drivers_*.deb)"
+    if [[ "$version" == "$lvp_version" ]] && ! echo "$lvp_sha256  $deb" | sha256sum --quiet -c -; then
+        echo "install-deps.sh: $deb does not have the pinned sha256" >&2
+        return 1
+    fi
+    dpkg-deb -x "$deb" "$work/root"
+    local stage="$lvp_dir.new"
+    rm -rf "$stage"
+    mkdir -p "$stage"
+    cp "$work/root/usr/lib/x86_64-linux-gnu/libvulkan_lvp.so" "$stage/"
+    if ldd "$stage/libvulkan_lvp.so" | grep -q "not found"; then
+        echo "install-deps.sh: Mesa $version's lavapipe needs libraries this machine lacks:" >&2
+        ldd "$stage/libvulkan_lvp.so" | grep "not found" >&2
+        return 1
+    fi
+    sed 's#"library_path": *"[^"]*"#"library_path": "'"$lvp_dir"'/libvulkan_lvp.so"#' \
+        "$work/root/usr/share/vulkan/icd.d/lvp_icd.json" > "$stage/lvp_icd.json"
+    echo "$version" > "$stage/VERSION"
+    touch "$stage/.complete"
+    rm -rf "$lvp_dir"
+    mv "$stage" "$lvp_dir"
+}
+
 packages=(
     build-essential cmake ninja-build git pkg-config
     libglm-dev glslang-tools glslang-dev libvulkan-dev
@@ -102,6 +169,7 @@ done
 
 if (( ${#missing[@]} == 0 )); then
     install_compilers
+    install_ray_query_driver
     exit 0
 fi
 
@@ -117,3 +185,4 @@ echo "install-deps.sh: installing ${missing[*]}"
 apt-get update
 DEBIAN_FRONTEND=noninteractive "${install_cmd[@]}"
 install_compilers
+install_ray_query_driver

@@ -51,6 +51,27 @@ foreach(_lang GLSL HLSL)
             OUTPUT "${_vgb_spirv_dir}/${_name}.${_l}.spv")
         list(APPEND _vgb_shader_targets vgb_${_name}_${_l})
     endforeach()
+    # The ray-query build of every compute pass (VGB_RAY_QUERY: shadow rays through the device's
+    # acceleration structure, --shadow-rays): spirv/<name>.rq.glsl.spv from glslang, and
+    # spirv/<name>.rq.hlsl.dxc-hv2021.spv (+ Slang) from DXC with shader model 6.5; glslang's
+    # HLSL front end has no RayQuery, so `--shader-lang hlsl` traces through the BVH only.
+    set(_rq_compilers "")
+    if(_lang STREQUAL "HLSL")
+        set(_rq_hlsl ${_vgb_hlsl_compilers})
+        list(REMOVE_ITEM _rq_hlsl GLSLANG)
+        set(_rq_compilers COMPILERS ${_rq_hlsl} SHADER_MODEL 6_5 SLANG_FLAGS -capability spvRayQueryKHR)
+    endif()
+    if(_lang STREQUAL "GLSL" OR _rq_hlsl)
+        foreach(_p IN LISTS _vgb_passes)
+            string(REPLACE "=" ";" _pv "${_p}")
+            list(GET _pv 0 _name)
+            list(GET _pv 1 _id)
+            pdfsim_add_shader(vgb_${_name}_rq_${_l} SOURCE "shaders/${_compute}" LANG ${_lang} STAGE comp
+                DEFINES VGB_PASS=${_id} VGB_RAY_QUERY=1 INCLUDE_DIRS "${_vgb_shader_dir}" TARGET_ENV vulkan1.2 ${_rq_compilers}
+                OUTPUT "${_vgb_spirv_dir}/${_name}.rq.${_l}.spv")
+            list(APPEND _vgb_shader_targets vgb_${_name}_rq_${_l})
+        endforeach()
+    endif()
     pdfsim_add_shader(vgb_gbuffer_vert_${_l} SOURCE "shaders/${_raster}" LANG ${_lang} STAGE vert
         DEFINES VGB_VERTEX=1 INCLUDE_DIRS "${_vgb_shader_dir}" ${_compilers} OUTPUT "${_vgb_spirv_dir}/gbuffer_vert.${_l}.spv")
     pdfsim_add_shader(vgb_gbuffer_frag_${_l} SOURCE "shaders/${_raster}" LANG ${_lang} STAGE frag
@@ -62,6 +83,7 @@ add_executable(pdfsim_vulkan_gbuffer
     main.cpp
     cli.cpp
     vk_context.cpp
+    acceleration_structure.cpp
     renderer.cpp
     outputs.cpp
     params_record.cpp

@@ -32,6 +32,9 @@ const char* usage_text() {
            "  --reference           render the converged reference (full visibility, no reuse)\n"
            "  --reference-samples N light samples per pixel for --reference 1..1048576; default 1024\n"
            "  --shader-lang L       glsl|hlsl|dxc: GLSL, HLSL through glslang, HLSL through DXC (builds with DXC); default glsl\n"
+           "  --shadow-rays S       auto|bvh|ray-query: shadow rays through the shader BVH or the device's\n"
+           "                        acceleration structure (VK_KHR_ray_query; GLSL and DXC builds); auto: ray\n"
+           "                        queries where the device has them; default auto\n"
            "  --validate            Khronos validation + synchronization validation\n"
            "  --device D            physical device index or name substring\n"
            "  --export DIR          write the scene (PLY + JSON) as the sample sees it at the last frame\n"
@@ -130,6 +133,7 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--reference") o.reference = true;
         else if (a == "--reference-samples") o.reference_samples = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
         else if (a == "--shader-lang") o.shader_lang = one_of(a, value(), {"glsl", "hlsl", "dxc"});
+        else if (a == "--shadow-rays") o.shadow_rays = one_of(a, value(), {"auto", "bvh", "ray-query"});
         else if (a == "--validate") o.validate = true;
         else if (a == "--device") o.device = value();
         else if (a == "--export") o.export_dir = value();
@@ -153,6 +157,8 @@ Options parse_command_line(int argc, char** argv) {
     if (o.out.empty()) throw UsageError("--out: empty path");
     if (o.trace_reference > 0 && o.reference)
         throw UsageError("--trace-reference: cannot be combined with --reference (the trace renders ReSTIR frames)");
+    if (o.shadow_rays == "ray-query" && o.shader_lang == "hlsl")
+        throw UsageError("--shadow-rays ray-query: glslang's HLSL front end has no RayQuery; use --shader-lang dxc or glsl");
     if (!o.reference_cache.empty() && o.trace_reference == 0) throw UsageError("--reference-cache: needs --trace-reference N");
     return o;
 }

@@ -35,6 +35,9 @@ struct Options {
     bool reference = false;            // render the converged reference instead of ReSTIR
     uint32_t reference_samples = 1024; // light samples per pixel of --reference
     std::string shader_lang = "glsl";  // glsl|hlsl|dxc (HLSL through glslang or DXC)
+    // Shadow rays: auto (ray queries where the device has them and the language has a ray-query
+    // build: glsl, dxc), bvh (the shader BVH, scene_bvh.h) or ray-query (required).
+    std::string shadow_rays = "auto";
     bool validate = false;             // Khronos validation + synchronization validation
     std::string device;                // index or name substring; "" = first suitable device
     std::string export_dir;            // --export DIR: write the scene as seen at the last frame

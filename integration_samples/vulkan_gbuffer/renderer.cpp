@@ -94,12 +94,19 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
 
     // ---- one descriptor set layout for every pass; one set per FrameContext binding set ----
     // The frame constants are a dynamic storage buffer (each pass binds its own block).
+    // The ray-query build adds the acceleration structure at VGB_B_TLAS (compute passes only).
     std::vector<VkDescriptorSetLayoutBinding> bindings(VGB_BINDING_COUNT);
     for (uint32_t b = 0; b < VGB_BINDING_COUNT; ++b)
         bindings[b] = {b, b == VGB_B_FRAME ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                        VK_SHADER_STAGE_COMPUTE_BIT | VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    if (cfg_.ray_query) {
+        if (!ctx_.ray_query) throw VulkanError("the ray-query build needs a device with VK_KHR_ray_query enabled");
+        accel_ = std::make_unique<AccelerationStructure>(ctx_);
+        bindings.push_back({VGB_B_TLAS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    }
+    static_assert(VGB_B_TLAS == VGB_BINDING_COUNT, "the acceleration structure follows the buffers");
     VkDescriptorSetLayoutCreateInfo lci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    lci.bindingCount = VGB_BINDING_COUNT;
+    lci.bindingCount = static_cast<uint32_t>(bindings.size());
     lci.pBindings = bindings.data();
     VGB_VK(vkCreateDescriptorSetLayout(ctx_.device, &lci, nullptr, &set_layout_));
     VkPipelineLayoutCreateInfo plci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -107,11 +114,12 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
     plci.pSetLayouts = &set_layout_;
     VGB_VK(vkCreatePipelineLayout(ctx_.device, &plci, nullptr, &pipeline_layout_));
     constexpr uint32_t kSets = FrameContext::binding_set_count;
-    VkDescriptorPoolSize ps[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSets * (VGB_BINDING_COUNT - 1)},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, kSets}};
+    VkDescriptorPoolSize ps[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSets * (VGB_BINDING_COUNT - 1)},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, kSets},
+                                  {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, kSets}};
     VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dpci.maxSets = kSets;
-    dpci.poolSizeCount = 2;
+    dpci.poolSizeCount = cfg_.ray_query ? 3 : 2;
     dpci.pPoolSizes = ps;
     VGB_VK(vkCreateDescriptorPool(ctx_.device, &dpci, nullptr, &pool_));
     std::array<VkDescriptorSetLayout, kSets> layouts;
@@ -150,6 +158,7 @@ Renderer::~Renderer() {
     for (Buffer& b : lobes_) ctx_.destroy(b);
     ctx_.destroy(initial_);
     ctx_.destroy(estimator_);
+    accel_.reset();
 }
 
 Buffer Renderer::create_storage(const std::string& what, VkDeviceSize bytes) {
@@ -186,6 +195,12 @@ void Renderer::upload_frame(const SceneFrameData& f) {
     fill(VGB_B_BVH_NODES, f.bvh_nodes.data(), f.bvh_nodes.size() * sizeof(SceneBvhNode));
     fill(VGB_B_BVH_TRIANGLES, f.bvh_triangles.data(), f.bvh_triangles.size() * sizeof(SceneBvhTriangle));
     fill(VGB_B_LIGHTS, f.lights.data(), f.lights.size() * sizeof(SceneRectLight));
+    // The ray-query build: the same triangles into the acceleration structure (rebuilt only when
+    // they changed); a new handle means new descriptor writes.
+    if (accel_) {
+        accel_->build(f.bvh_triangles);
+        if (accel_->tlas() != bound_tlas_) sets_dirty_ = true;
+    }
 }
 
 // The buffer that descriptor set `set` binds at `binding`: for pdfsim's buffers the slot that
@@ -227,7 +242,22 @@ void Renderer::update_sets() {
             writes[b].pBufferInfo = &infos[b];
         }
         vkUpdateDescriptorSets(ctx_.device, VGB_BINDING_COUNT, writes.data(), 0, nullptr);
+        if (accel_) {
+            if (!accel_->tlas()) throw VulkanError("the acceleration structure is used before upload_frame() built it");
+            VkAccelerationStructureKHR tlas = accel_->tlas();
+            VkWriteDescriptorSetAccelerationStructureKHR as_info{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
+            as_info.accelerationStructureCount = 1;
+            as_info.pAccelerationStructures = &tlas;
+            VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            w.pNext = &as_info;
+            w.dstSet = sets_[set];
+            w.dstBinding = VGB_B_TLAS;
+            w.descriptorCount = 1;
+            w.descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
+            vkUpdateDescriptorSets(ctx_.device, 1, &w, 0, nullptr);
+        }
     }
+    bound_tlas_ = accel_ ? accel_->tlas() : VK_NULL_HANDLE;
     sets_dirty_ = false;
 }
 
@@ -251,7 +281,8 @@ VkShaderModule Renderer::load_module(const std::string& name) {
 void Renderer::create_pipelines() {
     // Compute: one module per pass (compute.comp / compute.hlsl built with -DVGB_PASS=<pass>).
     for (int pass = kPassInitial; pass < kPassCount; ++pass) {
-        VkShaderModule m = load_module(pass_name(pass));
+        // The ray-query build of a pass: spirv/<pass>.rq.<lang>.spv (CMakeLists.txt).
+        VkShaderModule m = load_module(std::string(pass_name(pass)) + (cfg_.ray_query ? ".rq" : ""));
         VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
         ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
         ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;

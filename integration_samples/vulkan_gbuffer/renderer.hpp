@@ -14,6 +14,7 @@
 // bookkeeping is run.cpp's ctx.end_frame().
 #pragma once
 
+#include "acceleration_structure.hpp"
 #include "gbuffer_layout.h"
 #include "vk_context.hpp"
 
@@ -21,6 +22,7 @@
 #include <pdfsim/pdfsim.hpp>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,9 @@ struct RendererConfig {
     uint32_t width = 0, height = 0;
     std::string spirv_dir;  // where the build put the .spv files
     std::string lang;       // glsl | hlsl
+    // Shadow rays through the device's acceleration structure (spirv/<pass>.rq.<lang>.spv and
+    // binding VGB_B_TLAS) instead of the shader BVH; needs Context::ray_query.
+    bool ray_query = false;
 };
 
 // One per-pixel buffer in the memory report.
@@ -85,6 +90,9 @@ public:
 
     std::vector<BufferInfo> per_pixel_buffers() const;
 
+    // The ray-query build's acceleration structure (null when tracing through the BVH).
+    const AccelerationStructure* acceleration_structure() const { return accel_.get(); }
+
 private:
     Context& ctx_;
     RendererConfig cfg_;
@@ -113,6 +121,8 @@ private:
     std::array<VkPipeline, kPassCount> compute_{};
     VkQueryPool queries_ = VK_NULL_HANDLE;
     uint32_t triangle_count_ = 0;
+    std::unique_ptr<AccelerationStructure> accel_;  // cfg_.ray_query only
+    VkAccelerationStructureKHR bound_tlas_ = VK_NULL_HANDLE;  // the handle the sets were written with
 
     Buffer create_storage(const std::string& what, VkDeviceSize bytes);
     void ensure_buffer(uint32_t binding, VkDeviceSize bytes);

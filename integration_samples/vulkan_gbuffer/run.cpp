@@ -169,10 +169,20 @@ int run(const Options& o) {
     if (!bad.empty()) throw UsageError("parameters: " + bad);
 
     // ---- Vulkan -----------------------------------------------------------------------------------
-    Context ctx(ContextOptions{o.validate, o.device});
-    std::printf("device: %s (driver %s), shaders: %s\n", ctx.props.deviceName, ctx.driver.c_str(), o.shader_lang.c_str());
-    // SPIR-V file names: spirv/<pass>.glsl.spv, .hlsl.spv (glslang) and .hlsl.dxc-hv2021.spv (DXC).
-    Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang == "dxc" ? "hlsl.dxc-hv2021" : o.shader_lang},
+    // Shadow rays: ray queries where asked for (auto or ray-query) and the language has a
+    // ray-query build (glslang's HLSL has none); else the shader BVH. Both trace the same triangles.
+    const bool want_rq = o.shadow_rays != "bvh" && o.shader_lang != "hlsl";
+    Context ctx(ContextOptions{o.validate, o.device, want_rq});
+    if (o.shadow_rays == "ray-query" && !ctx.ray_query)
+        throw VulkanError(std::string("--shadow-rays ray-query: ") + ctx.props.deviceName + " lacks " + ctx.ray_query_missing +
+                          " (Debian 12's lavapipe has none, bookworm-backports' Mesa 25 has them; --shadow-rays bvh traces through the shader BVH)");
+    const bool ray_query = want_rq && ctx.ray_query;
+    std::printf("device: %s (driver %s), shaders: %s, shadow rays: %s\n", ctx.props.deviceName, ctx.driver.c_str(),
+                o.shader_lang.c_str(), ray_query ? "ray queries" : "shader BVH");
+    // SPIR-V file names: spirv/<pass>.glsl.spv, .hlsl.spv (glslang) and .hlsl.dxc-hv2021.spv (DXC);
+    // the ray-query builds of the compute passes insert .rq (spirv/<pass>.rq.glsl.spv).
+    Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang == "dxc" ? "hlsl.dxc-hv2021" : o.shader_lang,
+                                          ray_query},
                       frame);
     renderer.upload_static(static_data);
 
@@ -392,6 +402,11 @@ int run(const Options& o) {
     rec["radius"] = o.radius;
     rec["vpls"] = static_data.vpls.size();
     rec["shader_lang"] = o.shader_lang;
+    rec["shadow_rays"] = ray_query ? "ray_query" : "bvh";
+    if (const AccelerationStructure* as = renderer.acceleration_structure()) {
+        rec["acceleration_structure_builds"] = as->builds();
+        rec["acceleration_structure_last_build_ms"] = as->last_build_ms();
+    }
     rec["device"] = ctx.props.deviceName;
     rec["driver"] = ctx.driver;
     rec["validation"] = o.validate;

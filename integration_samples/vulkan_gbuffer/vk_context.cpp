@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <sstream>
+#include <type_traits>
 
 namespace vgb {
 
@@ -145,7 +147,7 @@ Context::Context(const ContextOptions& options) {
     timestamps = qf[queue_family].timestampValidBits > 0 && props.limits.timestampComputeAndGraphics;
     timestamp_period_ns = props.limits.timestampPeriod;
 
-    // ---- device: dynamic rendering (1.3 core), nothing else beyond 1.0 -------------------------
+    // ---- device: dynamic rendering (1.3 core); ray queries where asked for and present -------
     VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     have.pNext = &f13;
@@ -155,6 +157,51 @@ Context::Context(const ContextOptions& options) {
     want13.dynamicRendering = VK_TRUE;
     VkPhysicalDeviceFeatures2 want{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     want.pNext = &want13;
+    // Ray queries (--shadow-rays): the extensions, then their features and bufferDeviceAddress
+    // (acceleration structure builds read their inputs by device address).
+    std::vector<const char*> device_extensions;
+    VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceAccelerationStructureFeaturesKHR want_as{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+    VkPhysicalDeviceRayQueryFeaturesKHR want_rq{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR};
+    if (options.ray_query) {
+        uint32_t n = 0;
+        VGB_VK(vkEnumerateDeviceExtensionProperties(physical, nullptr, &n, nullptr));
+        std::vector<VkExtensionProperties> exts(n);
+        VGB_VK(vkEnumerateDeviceExtensionProperties(physical, nullptr, &n, exts.data()));
+        const char* needed[] = {VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME, VK_KHR_RAY_QUERY_EXTENSION_NAME,
+                                VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME};
+        for (const char* e : needed)
+            if (std::none_of(exts.begin(), exts.end(), [e](const VkExtensionProperties& x) { return std::strcmp(x.extensionName, e) == 0; }))
+                ray_query_missing += std::string(ray_query_missing.empty() ? "" : ", ") + e;
+        if (ray_query_missing.empty()) {
+            VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+            VkPhysicalDeviceAccelerationStructureFeaturesKHR fas{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+            VkPhysicalDeviceRayQueryFeaturesKHR frq{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR};
+            f12.pNext = &fas;
+            fas.pNext = &frq;
+            VkPhysicalDeviceFeatures2 have_rq{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+            have_rq.pNext = &f12;
+            vkGetPhysicalDeviceFeatures2(physical, &have_rq);
+            if (!f12.bufferDeviceAddress) ray_query_missing = "bufferDeviceAddress";
+            if (!fas.accelerationStructure) ray_query_missing = "accelerationStructure";
+            if (!frq.rayQuery) ray_query_missing = "rayQuery";
+        }
+        if (ray_query_missing.empty()) {
+            ray_query = true;
+            device_extensions.assign(std::begin(needed), std::end(needed));
+            want12.bufferDeviceAddress = VK_TRUE;
+            want_as.accelerationStructure = VK_TRUE;
+            want_rq.rayQuery = VK_TRUE;
+            want13.pNext = &want12;
+            want12.pNext = &want_as;
+            want_as.pNext = &want_rq;
+            VkPhysicalDeviceAccelerationStructurePropertiesKHR asp{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_PROPERTIES_KHR};
+            VkPhysicalDeviceProperties2 ap{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+            ap.pNext = &asp;
+            vkGetPhysicalDeviceProperties2(physical, &ap);
+            as_scratch_alignment = std::max<uint32_t>(1, asp.minAccelerationStructureScratchOffsetAlignment);
+        }
+    }
     float priority = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     qci.queueFamilyIndex = queue_family;
@@ -164,8 +211,21 @@ Context::Context(const ContextOptions& options) {
     dci.pNext = &want;
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    dci.enabledExtensionCount = static_cast<uint32_t>(device_extensions.size());
+    dci.ppEnabledExtensionNames = device_extensions.data();
     VGB_VK(vkCreateDevice(physical, &dci, nullptr, &device));
     vkGetDeviceQueue(device, queue_family, 0, &queue);
+    if (ray_query) {
+        auto load = [&](auto& fn, const char* name) {
+            fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(vkGetDeviceProcAddr(device, name));
+            if (!fn) throw VulkanError(std::string(name) + " is missing although " VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME " is enabled");
+        };
+        load(as.create, "vkCreateAccelerationStructureKHR");
+        load(as.destroy, "vkDestroyAccelerationStructureKHR");
+        load(as.build_sizes, "vkGetAccelerationStructureBuildSizesKHR");
+        load(as.cmd_build, "vkCmdBuildAccelerationStructuresKHR");
+        load(as.device_address, "vkGetAccelerationStructureDeviceAddressKHR");
+    }
     VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pci.queueFamilyIndex = queue_family;
@@ -206,6 +266,9 @@ Buffer Context::create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool 
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(device, b.buffer, &req);
     VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
+    flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
+    if (usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT) mai.pNext = &flags;
     mai.allocationSize = req.size;
     mai.memoryTypeIndex = memory_type(req.memoryTypeBits, host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
                                                                         : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
@@ -213,6 +276,12 @@ Buffer Context::create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool 
     VGB_VK(vkBindBufferMemory(device, b.buffer, b.memory, 0));
     if (host_visible) VGB_VK(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
     return b;
+}
+
+VkDeviceAddress Context::device_address(const Buffer& b) const {
+    VkBufferDeviceAddressInfo info{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
+    info.buffer = b.buffer;
+    return vkGetBufferDeviceAddress(device, &info);
 }
 
 void Context::destroy(Buffer& b) {

@@ -43,6 +43,17 @@ struct Image {
 struct ContextOptions {
     bool validate = false;   // VK_LAYER_KHRONOS_validation + synchronization validation
     std::string device;      // "" = first suitable; a number = index; else a name substring
+    bool ray_query = false;  // enable VK_KHR_ray_query (+ acceleration structures) where the device has it
+};
+
+// The VK_KHR_acceleration_structure entry points (device functions: the loader does not export
+// them), loaded when ray queries are enabled.
+struct AccelerationStructureFunctions {
+    PFN_vkCreateAccelerationStructureKHR create = nullptr;
+    PFN_vkDestroyAccelerationStructureKHR destroy = nullptr;
+    PFN_vkGetAccelerationStructureBuildSizesKHR build_sizes = nullptr;
+    PFN_vkCmdBuildAccelerationStructuresKHR cmd_build = nullptr;
+    PFN_vkGetAccelerationStructureDeviceAddressKHR device_address = nullptr;
 };
 
 class Context {
@@ -61,13 +72,21 @@ public:
     uint32_t queue_family = 0;
     VkCommandPool command_pool = VK_NULL_HANDLE;
     bool timestamps = false;  // the queue writes timestamps
+    // Ray queries: asked for (ContextOptions::ray_query) and the device has VK_KHR_ray_query,
+    // VK_KHR_acceleration_structure and bufferDeviceAddress; then `as` holds their functions.
+    bool ray_query = false;
+    std::string ray_query_missing;  // why not, when asked for and not enabled
+    AccelerationStructureFunctions as;
+    uint32_t as_scratch_alignment = 1;  // minAccelerationStructureScratchOffsetAlignment
     double timestamp_period_ns = 1.0;
 
     // ERROR + WARNING messages the validation layer reported so far (0 without --validate).
     size_t validation_messages() const { return messages_.load(); }
 
-    // Device-local buffers are filled and read through staging buffers (upload/download).
+    // Device-local buffers are filled and read through staging buffers (upload/download). A
+    // usage with VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT gets memory with a device address.
     Buffer create_buffer(VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible);
+    VkDeviceAddress device_address(const Buffer& b) const;
     void destroy(Buffer& b);
     void upload(Buffer& dst, const void* data, VkDeviceSize size);
     void download(const Buffer& src, void* data, VkDeviceSize size);

@@ -6,6 +6,10 @@
 #                             reference vs closed form and its convergence, contact-shadow
 #                             behaviour of the heuristics, bias correction, the error
 #                             trace (--trace-reference: errors, cache, seed independence)  label gpu
+#   sample_vulkan_ray_query_tests  --shadow-rays ray-query gives the shader BVH's images bit for
+#                             bit, on the lavapipe with ray queries that scripts/install-deps.sh
+#                             unpacks (PDFSIM_TOOLS_DIR/lavapipe-rq); without it the test
+#                             sample_vulkan.ray_query_driver_found fails and says so    label gpu
 if(NOT TARGET pdfsim_vulkan_gbuffer)
     return()
 endif()
@@ -34,5 +38,28 @@ if(TARGET sample_vulkan_tests)
     add_dependencies(sample_vulkan_tests pdfsim_vulkan_gbuffer)
     if(VGB_HAVE_DXC)
         target_compile_definitions(sample_vulkan_tests PRIVATE VGB_HAVE_DXC=1)  # the sample's HLSL was also built by DXC
+    endif()
+endif()
+
+# The ray-query tests need a driver with VK_KHR_ray_query: Debian 12's lavapipe has none, so they
+# run on bookworm-backports' (scripts/install-deps.sh, part 3). Missing is a failure, not a skip.
+set(_vgb_rq_icd "${PDFSIM_TOOLS_DIR}/lavapipe-rq/lvp_icd.json")
+if(PDFSIM_GPU_TESTS)
+    set(_vgb_rq_missing "")
+    if(NOT EXISTS "${_vgb_rq_icd}")
+        set(_vgb_rq_missing "${_vgb_rq_icd}")
+        message(WARNING "No lavapipe with ray queries at ${_vgb_rq_icd}: run scripts/install-deps.sh, then configure "
+                        "again; until then sample_vulkan.ray_query_driver_found fails.")
+    endif()
+    add_test(NAME sample_vulkan.ray_query_driver_found
+        COMMAND "${CMAKE_COMMAND}" -DCASE=found "-DWHAT=the lavapipe with ray queries" "-DMISSING=${_vgb_rq_missing}" -P "${PROJECT_SOURCE_DIR}/tests/tools/check_tools.cmake")
+    set_tests_properties(sample_vulkan.ray_query_driver_found PROPERTIES LABELS gpu)
+    if(NOT _vgb_rq_missing)
+        pdfsim_add_catch_test(sample_vulkan_ray_query_tests LABEL gpu SOURCES test_ray_query.cpp LIBS sample_vulkan_support)
+        add_dependencies(sample_vulkan_ray_query_tests pdfsim_vulkan_gbuffer)
+        target_compile_definitions(sample_vulkan_ray_query_tests PRIVATE "VGB_RAY_QUERY_ICD=\"${_vgb_rq_icd}\"")
+        if(VGB_HAVE_DXC)
+            target_compile_definitions(sample_vulkan_ray_query_tests PRIVATE VGB_HAVE_DXC=1)
+        endif()
     endif()
 endif()

@@ -13,9 +13,10 @@
 
 namespace vgb_test {
 
-RunResult run_sample(const std::string& args, const std::string& cwd) {
+RunResult run_sample(const std::string& args, const std::string& cwd, const std::string& driver_files) {
     std::string cmd = cwd.empty() ? "" : "cd '" + cwd + "' && ";
-    if (!std::getenv("VK_DRIVER_FILES")) cmd += "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json ";
+    if (!driver_files.empty()) cmd += "VK_DRIVER_FILES='" + driver_files + "' ";
+    else if (!std::getenv("VK_DRIVER_FILES")) cmd += "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json ";
     cmd += std::string("'") + VGB_SAMPLE_EXE + "' " + args + " 2>&1";
     RunResult r;
     FILE* p = popen(cmd.c_str(), "r");

@@ -15,9 +15,9 @@ struct RunResult {
     std::string output;  // stdout and stderr together
 };
 
-// Runs pdfsim_vulkan_gbuffer with `args` (a shell word list), in `cwd` when given. Lavapipe is
-// used unless the caller's environment already sets VK_DRIVER_FILES.
-RunResult run_sample(const std::string& args, const std::string& cwd = "");
+// Runs pdfsim_vulkan_gbuffer with `args` (a shell word list), in `cwd` when given. The driver:
+// `driver_files` (an ICD file) when given, else the caller's VK_DRIVER_FILES, else Debian's lavapipe.
+RunResult run_sample(const std::string& args, const std::string& cwd = "", const std::string& driver_files = "");
 
 // The output folder for a test run (under the test's binary dir), emptied first.
 std::string fresh_dir(const std::string& name);

@@ -23,6 +23,8 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--seed x", "--seed"},
         {"--candidates 65", "--candidates"},
         {"--shader-lang metal", "--shader-lang"},
+        {"--shadow-rays rtx", "--shadow-rays"},
+        {"--shadow-rays ray-query --shader-lang hlsl", "--shadow-rays"},  // glslang's HLSL has no RayQuery
         {"--width 64 --height", "--height"},
         {"--scene '" + test_scene("malformed") + "'", "not valid JSON"},
         {"--scene '" + test_scene("out_of_range") + "'", "objects[0].radius"},

@@ -49,3 +49,18 @@ TEST_CASE("sample_vulkan: contact x every method, validation on", "[sample_vulka
 TEST_CASE("sample_vulkan: glossy x every method, validation on", "[sample_vulkan][gpu]") { every_method("glossy"); }
 TEST_CASE("sample_vulkan: materials x every method, validation on", "[sample_vulkan][gpu]") { every_method("materials"); }
 TEST_CASE("sample_vulkan: animated x every method, validation on", "[sample_vulkan][gpu]") { every_method("animated"); }
+
+// Debian 12's lavapipe (Mesa 22.3) has no VK_KHR_ray_query: asked for, ray queries are a clear
+// runtime error; auto traces through the shader BVH (test_ray_query.cpp runs them on a driver
+// that has them).
+TEST_CASE("sample_vulkan: --shadow-rays without ray queries on the device", "[sample_vulkan][gpu]") {
+    const std::string out = fresh_dir("no_ray_query");
+    RunResult r = run_sample("--scene contact --width 32 --height 24 --frames 1 --vpls 1024 --shadow-rays ray-query --out '" + out + "'");
+    INFO(r.output);
+    CHECK(r.status == 1);
+    CHECK(r.output.find("VK_KHR_ray_query") != std::string::npos);
+    RunResult a = run_sample("--scene contact --width 32 --height 24 --frames 1 --vpls 1024 --out '" + out + "'");
+    INFO(a.output);
+    REQUIRE(a.status == 0);
+    CHECK(read_record(out)["shadow_rays"] == "bvh");
+}

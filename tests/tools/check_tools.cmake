@@ -6,11 +6,14 @@ if(DEFINED WORK)
 endif()
 
 if(CASE STREQUAL "found")
+    if(NOT WHAT)
+        set(WHAT "DXC and Slang")  # -DWHAT=...: the tool the caller checks for
+    endif()
     if(MISSING)
-        message(FATAL_ERROR "DXC/Slang are missing (${MISSING}): run scripts/install-deps.sh, "
+        message(FATAL_ERROR "${WHAT}: missing (${MISSING}): run scripts/install-deps.sh, "
                             "then configure again")
     endif()
-    message(STATUS "DXC and Slang found")
+    message(STATUS "${WHAT}: found")
 
 elseif(CASE STREQUAL "reports_errors")
     execute_process(COMMAND "${TOOL}" ${ARGS} ${OUT_FLAG} "${WORK}/broken.spv" "${DATA}/broken.hlsl"

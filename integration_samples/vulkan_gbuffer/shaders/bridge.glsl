@@ -52,4 +52,28 @@ VGB_DECLARE(VGB_B_DEBUG, vec4, g_debug)
 VGB_DECLARE(VGB_B_REFERENCE, vec4, g_reference)
 #endif
 
+#if defined(VGB_RAY_QUERY) && !defined(VGB_READ_ONLY)
+// The ray-query build (--shadow-rays ray-query; compute.comp enables GL_EXT_ray_query): shadow rays
+// go through the device's acceleration structure over the BVH's own triangle buffer (primitive i of
+// the one geometry is g_bvh_triangles[i], so the same triangles and the same skip rule as
+// scene_bvh_any_hit). The geometry is not opaque, so every candidate is seen here and the origin's
+// own triangle can be skipped; the first other candidate ends the query.
+layout(set = 0, binding = VGB_B_TLAS) uniform accelerationStructureEXT g_tlas;
+bool vgb_ray_query_any_hit(vec3 o, vec3 d, float tmax, uint skip)
+{
+    rayQueryEXT q;
+    rayQueryInitializeEXT(q, g_tlas, gl_RayFlagsNoneEXT, 0xffu, o, 0.0f, d, tmax);
+    for (uint i = 0u; i < VGB_RAY_QUERY_MAX_CANDIDATES; ++i)
+    {
+        if (!rayQueryProceedEXT(q)) return false;
+        uint prim = uint(rayQueryGetIntersectionPrimitiveIndexEXT(q, false));
+        if (floatBitsToUint(g_bvh_triangles[prim].v0.w) == skip) continue;
+        rayQueryTerminateEXT(q);
+        return true;
+    }
+    return true;  // the bound reached (conservative, as scene_bvh_any_hit's step bound)
+}
+#define SCENE_ANY_HIT vgb_ray_query_any_hit
+#endif
+
 #include "sample_bridge.h"

@@ -55,4 +55,34 @@ VGB_DECLARE(28, float4, g_reference)
 #error "bridge.hlsl: binding numbers out of step with frame_constants.h"
 #endif
 
+#if defined(VGB_RAY_QUERY) && !defined(VGB_READ_ONLY)
+// The ray-query build (--shadow-rays ray-query; DXC -T cs_6_5 and Slang; glslang's HLSL front end
+// has no RayQuery): as in bridge.glsl, shadow rays go through the device's acceleration structure
+// over g_bvh_triangles (primitive i is g_bvh_triangles[i]); the geometry is not opaque, so every
+// candidate comes here and the origin's own triangle is skipped.
+[[vk::binding(29, 0)]] RaytracingAccelerationStructure g_tlas : register(t29);
+#if VGB_B_TLAS != 29
+#error "bridge.hlsl: the acceleration structure's binding is out of step with frame_constants.h"
+#endif
+bool vgb_ray_query_any_hit(float3 o, float3 d, float tmax, uint skip)
+{
+    RayDesc ray;
+    ray.Origin = o;
+    ray.TMin = 0.0f;
+    ray.Direction = d;
+    ray.TMax = tmax;
+    RayQuery<RAY_FLAG_NONE> q;
+    q.TraceRayInline(g_tlas, RAY_FLAG_NONE, 0xff, ray);
+    for (uint i = 0u; i < VGB_RAY_QUERY_MAX_CANDIDATES; ++i)
+    {
+        if (!q.Proceed()) return false;
+        if (asuint(g_bvh_triangles[q.CandidatePrimitiveIndex()].v0.w) == skip) continue;
+        q.Abort();
+        return true;
+    }
+    return true;  // the bound reached (conservative, as scene_bvh_any_hit's step bound)
+}
+#define SCENE_ANY_HIT vgb_ray_query_any_hit
+#endif
+
 #include "sample_bridge.h"

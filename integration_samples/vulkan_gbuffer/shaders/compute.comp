@@ -2,6 +2,9 @@
 // (passes.h), 8 x 8 pixels per workgroup.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#ifdef VGB_RAY_QUERY
+#extension GL_EXT_ray_query : require  // shadow rays through the acceleration structure (bridge.glsl)
+#endif
 #include "bridge.glsl"
 #include "passes.h"
 

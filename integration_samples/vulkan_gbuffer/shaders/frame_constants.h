@@ -35,6 +35,12 @@
 #define VGB_B_DEBUG 27           // float4[VGB_DEBUG_PLANES * pixels]: debug views (VGB_DEBUG_*)
 #define VGB_B_REFERENCE 28       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
 #define VGB_BINDING_COUNT 29
+// The ray-query build (VGB_RAY_QUERY, --shadow-rays ray-query) adds one binding after the buffers:
+#define VGB_B_TLAS 29            // acceleration structure: the BVH's triangles, one instance (acceleration_structure.hpp)
+// Candidates one ray query visits at most: each is a hit except the origin's own triangle (seen
+// once, or a few times where an implementation repeats a candidate), so 64 is never reached; it
+// bounds the loop, and reaching it reports the segment occluded (as SCENE_BVH_MAX_STEPS).
+#define VGB_RAY_QUERY_MAX_CANDIDATES 64u
 
 // Debug planes (VGB_B_DEBUG, plane * pixels + pixel):
 //   plane 0: lobe axis xyz (unit, 0 when empty), w: vMF sharpness

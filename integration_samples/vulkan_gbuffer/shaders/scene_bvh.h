@@ -159,6 +159,14 @@ PDFSIM_FUNC pdfsim_bool scene_bvh_any_hit(pdfsim_float3 o, pdfsim_float3 d, pdfs
     return true;
 }
 
+// The any-hit query scene_visible() traces: this BVH, unless the including file has a hardware
+// acceleration structure over the same triangles and defines SCENE_ANY_HIT, before including this
+// file, as a function with scene_bvh_any_hit's signature and meaning (the sample's ray-query build:
+// vgb_ray_query_any_hit in bridge.glsl / bridge.hlsl). The epsilon scheme below is the same for both.
+#ifndef SCENE_ANY_HIT
+#define SCENE_ANY_HIT scene_bvh_any_hit
+#endif
+
 // Visibility between a surface point p (unit geometric normal n_geom, either orientation, and its
 // SceneTriangle index or SCENE_BVH_NO_TRIANGLE) and a point q (e.g. a VPL): true when unoccluded.
 // Applies the whole epsilon scheme above.
@@ -172,7 +180,7 @@ PDFSIM_FUNC pdfsim_bool scene_visible(pdfsim_float3 p, pdfsim_float3 n_geom, pdf
     pdfsim_float3 o = scene_offset_ray_origin(p, n);
     pdfsim_float3 d = q - o;
     if (!pdfsim_is_finite3(d)) return false;
-    return !scene_bvh_any_hit(o, d, 1.0f - SCENE_BVH_END_EPS, origin_triangle);
+    return !SCENE_ANY_HIT(o, d, 1.0f - SCENE_BVH_END_EPS, origin_triangle);
 }
 
 #endif  // SCENE_BVH_H
