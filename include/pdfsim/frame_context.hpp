@@ -17,6 +17,10 @@
 //                   reservoirs and a lobe-state slot (through pdfsim_bridge_load_reservoir /
 //                   _load_lobe_state); writes the final reservoirs that shading reads and that
 //                   the next frame's temporal pass reads as history.
+//   Pass::shade     the engine's shading (no SDK stage): reads the final reservoirs and, for
+//                   debug views, this frame's lobe states; writes no pdfsim slot. It has its own
+//                   parameter block (frame_index for the engine's per-frame masks, vmf_alpha to
+//                   unpack the lobe states), which validate() requires to agree with the others.
 //
 // Slots (two of each kind; the engine allocates reservoir_slot_bytes() and lobe_slot_bytes()
 // per slot):
@@ -105,6 +109,7 @@ enum class Pass : std::uint32_t
     temporal = 0,  // pdfsim_initial_sampling (unless separate) + pdfsim_temporal_resampling
     spatial = 1,   // pdfsim_spatial_resampling
     initial = 2,   // pdfsim_initial_sampling alone, before the temporal pass (set_separate_initial_pass)
+    shade = 3,     // the engine's shading of the final reservoirs (reads only)
 };
 
 // Which lobe-state slot the spatial pass compares (docs/api.md, "One frame"): this frame's (the
@@ -185,16 +190,30 @@ public:
         return p;
     }
 
-    // Empty when every pass's block (as params() returns it) passes validate_params, else the
-    // first message, prefixed with the pass.
+    // Empty when every pass's block (as params() returns it) passes validate_params and the
+    // blocks agree where one pass reads what another wrote, else the first message, prefixed with
+    // the pass. Agreement: vmf_alpha, with which the temporal pass packs the lobe states and the
+    // spatial pass and shading unpack them (pdfsim_lobe_state_pack / _unpack; a different alpha
+    // reads other lobes from the same bits, silently).
     std::string validate() const
     {
-        static const char* const names[] = {"temporal pass: ", "spatial pass: ", "initial pass: "};
-        for (Pass pass : {Pass::initial, Pass::temporal, Pass::spatial})
+        static const char* const names[] = {"temporal pass: ", "spatial pass: ", "initial pass: ", "shade pass: "};
+        for (Pass pass : {Pass::initial, Pass::temporal, Pass::spatial, Pass::shade})
         {
             if (pass == Pass::initial && !m_separate_initial) continue;
             std::string e = validate_params(params(pass));
             if (!e.empty()) return names[index(pass)] + e;
+        }
+        const float alpha = m_params[index(Pass::temporal)].vmf_alpha;
+        for (Pass pass : {Pass::spatial, Pass::shade})
+        {
+            if (pass == Pass::spatial && !m_spatial_enabled) continue;
+            // Bitwise: both sides unpack with the value they were given, so any difference counts.
+            const float a = m_params[index(pass)].vmf_alpha;
+            if (!(a == alpha))
+                return std::string(names[index(pass)]) + "vmf_alpha " + std::to_string(a) +
+                       " differs from the temporal pass's " + std::to_string(alpha) +
+                       " (the lobe states are packed with the temporal pass's alpha and unpacked with this one)";
         }
         return std::string();
     }
@@ -307,6 +326,12 @@ private:
             return s;
         }
         s.gbuffer_current = g;
+        if (pass == Pass::shade)
+        {
+            s.reservoir_read = m_spatial_enabled ? h : t;  // final_reservoir_slot()
+            s.lobe_read = lc;                              // this frame's lobe states
+            return s;
+        }
         if (pass == Pass::temporal)
         {
             if (m_separate_initial) s.initial_read = 0u;
@@ -324,7 +349,10 @@ private:
         }
         return s;
     }
-    static std::size_t index(Pass pass) { return pass == Pass::spatial ? 1u : pass == Pass::initial ? 2u : 0u; }
+    static std::size_t index(Pass pass)
+    {
+        return pass == Pass::spatial ? 1u : pass == Pass::initial ? 2u : pass == Pass::shade ? 3u : 0u;
+    }
     static std::uint32_t groups(std::uint32_t n, std::uint32_t local)
     {
         const std::uint64_t l = local ? local : 1u;
@@ -334,8 +362,8 @@ private:
     std::uint32_t m_width = 0;
     std::uint32_t m_height = 0;
     std::uint32_t m_frame_index = 0;
-    PdfsimParams m_params[3] = {pdfsim_params_default(), pdfsim_params_default(),
-                                pdfsim_params_default()};  // [temporal, spatial, initial]
+    PdfsimParams m_params[4] = {pdfsim_params_default(), pdfsim_params_default(), pdfsim_params_default(),
+                                pdfsim_params_default()};  // [temporal, spatial, initial, shade]
     bool m_spatial_enabled = true;
     bool m_separate_initial = false;
     SpatialLobes m_spatial_lobes = SpatialLobes::current_frame;

@@ -44,6 +44,8 @@ const char* usage_text() {
            "  --moving-light-lambda F  moving-light count reduction, 0..1e9 (0: off); default 1000\n"
            "  --visibility-change-factor F  lobe history scale where the history sample became occluded,\n"
            "                        0..1 (1: off, no extra ray); default 1\n"
+           "  --spatial-lobes L     current|previous: the spatial pass compares this frame's lobe states or the\n"
+           "                        previous frame's (FrameContext::set_spatial_lobes); default current\n"
            "  --estimator-cap F     estimator history cap in frames, 1..30.75; default 20\n"
            "  --history-cap F       temporal M cap in units of the current M, > 0 and <= 1e6; default 20\n"
            "  --alpha F             vmf_alpha, smoothing-lobe sharpness 0..1e6 (0: off); default 100\n"
@@ -141,6 +143,7 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--n0") o.n0 = parse_positive(a, value(), 1.0e6f);
         else if (a == "--moving-light-lambda") o.moving_light_lambda = parse_float(a, value(), 0.0f, 1.0e9f);
         else if (a == "--visibility-change-factor") o.visibility_change_factor = parse_float(a, value(), 0.0f, 1.0f);
+        else if (a == "--spatial-lobes") o.spatial_lobes = one_of(a, value(), {"current", "previous"});
         else if (a == "--estimator-cap") o.estimator_cap = parse_float(a, value(), 1.0f, 30.75f);
         else if (a == "--history-cap") o.history_cap = parse_positive(a, value(), 1.0e6f);
         else if (a == "--alpha") o.alpha = parse_float(a, value(), 0.0f, 1.0e6f);

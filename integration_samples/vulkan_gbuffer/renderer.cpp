@@ -26,12 +26,14 @@ const char* pass_name(int pass) {
 
 namespace {
 // The block of pdfsim parameters each of the sample's passes reads (VgbFrameConstants.params).
-// Shading takes the spatial pass's: it reads the final reservoirs and lobe states as the spatial
-// pass saw them (the lobe states' pack format depends on vmf_alpha). The G-buffer and reference
-// passes read no pdfsim parameter; they get the temporal block.
+// Shading has its own (Pass::shade: the final-ray mask's frame_index, and the vmf_alpha that
+// unpacks the lobe states for the debug views, which FrameContext::validate() holds equal to the
+// temporal pass's). The G-buffer and reference passes read no pdfsim parameter; they get the
+// temporal block.
 Pass sdk_pass(int pass) {
     if (pass == kPassInitial) return Pass::initial;
-    if (pass == kPassSpatial || pass == kPassShade) return Pass::spatial;
+    if (pass == kPassSpatial) return Pass::spatial;
+    if (pass == kPassShade) return Pass::shade;
     return Pass::temporal;
 }
 }  // namespace
@@ -45,7 +47,9 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
         throw VulkanError("the frame context's viewport differs from the renderer's");
     // One descriptor set serves every pass of a frame, so the binding a pass writes must be the
     // slot the next pass reads: the temporal output is the spatial input, and the spatial pass
-    // compares this frame's lobe states (SpatialLobes::current_frame).
+    // compares this frame's lobe states (SpatialLobes::current_frame: the temporal pass's write
+    // slot, VGB_B_LOBES) or the previous frame's (previous_frame: its read slot, VGB_B_LOBES_PREV;
+    // the shaders pick by VgbFrameConstants.options.x).
     for (uint32_t set = 0; set < FrameContext::binding_set_count; ++set) {
         SetSlots& s = set_slots_[set];
         s.initial = frame.slots(Pass::initial, set);
@@ -53,7 +57,9 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
         s.spatial = frame.slots(Pass::spatial, set);
         s.final_reservoir = frame.final_reservoir_slot(set);
         if (!frame.separate_initial_pass() || !frame.spatial_enabled() || s.spatial.reservoir_read != s.temporal.reservoir_write ||
-            s.spatial.lobe_read != s.temporal.lobe_write || s.final_reservoir != s.spatial.reservoir_write)
+            s.spatial.lobe_read != (frame.spatial_lobes() == SpatialLobes::previous_frame ? s.temporal.lobe_read : s.temporal.lobe_write) ||
+            s.final_reservoir != s.spatial.reservoir_write || frame.slots(Pass::shade, set).reservoir_read != s.final_reservoir ||
+            frame.slots(Pass::shade, set).lobe_read != s.temporal.lobe_write)
             throw VulkanError("the frame context's pass choices do not fit the sample's bindings (frame_constants.h)");
     }
     // pdfsim's slots, sized by the frame context (bytes per pixel in per_pixel_buffers()).

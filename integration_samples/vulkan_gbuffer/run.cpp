@@ -165,6 +165,7 @@ int run(const Options& o) {
     // seed moves every run to another stream, and advances by one per frame (end_frame()).
     FrameContext frame(o.width, o.height, params, o.seed * 0x9E3779B9u);
     frame.set_separate_initial_pass(true);  // the sample's initial pass stores its result (VGB_B_INITIAL, _ESTIMATOR)
+    frame.set_spatial_lobes(o.spatial_lobes == "previous" ? SpatialLobes::previous_frame : SpatialLobes::current_frame);
     const std::string bad = frame.validate();
     if (!bad.empty()) throw UsageError("parameters: " + bad);
 
@@ -190,6 +191,7 @@ int run(const Options& o) {
     c.sizes = pdfsim_uint4(o.width, o.height, static_cast<uint32_t>(static_data.vpls.size()), 0u);
     const uint32_t quarters = static_cast<uint32_t>(std::lround((o.rpp - 1.0f) * 4.0f));
     c.modes = pdfsim_uint4(quarters, o.adaptive ? 1u : 0u, o.writeback ? 1u : 0u, o.visibility_reuse ? 0u : 1u);
+    c.options = pdfsim_uint4(frame.spatial_lobes() == SpatialLobes::previous_frame ? 1u : 0u, 0u, 0u, 0u);
     const float aspect = float(o.width) / float(o.height);
 
     // ---- error trace: a reference at every frame's primary hits (trace_metrics.hpp) ---------------
@@ -403,6 +405,7 @@ int run(const Options& o) {
     rec["vpls"] = static_data.vpls.size();
     rec["shader_lang"] = o.shader_lang;
     rec["shadow_rays"] = ray_query ? "ray_query" : "bvh";
+    rec["spatial_lobes"] = o.spatial_lobes;
     if (const AccelerationStructure* as = renderer.acceleration_structure()) {
         rec["acceleration_structure_builds"] = as->builds();
         rec["acceleration_structure_last_build_ms"] = as->last_build_ms();

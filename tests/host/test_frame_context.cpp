@@ -139,9 +139,17 @@ int run_frames(FrameContext& ctx, int frames, std::mt19937& rng, bool random_tog
             mem.at(mem.reservoirs, s.reservoir_write) = Tag{f, kSpatial};
             final_tag = Tag{f, kSpatial};
         }
-        // Shading reads the final output.
+        // Shading reads the final output (and, for debug views, this frame's lobe states).
         expect(in_range(ctx.final_reservoir_slot(), 2), "final slot in range", f);
         expect(mem.at(mem.reservoirs, ctx.final_reservoir_slot()) == final_tag, "final slot is not this frame's last output", f);
+        const PassSlots sh = ctx.slots(Pass::shade);
+        expect(sh.reservoir_read == ctx.final_reservoir_slot(), "shade pass reads another slot than final_reservoir_slot()", f);
+        expect(mem.at(mem.reservoirs, sh.reservoir_read) == final_tag, "shade pass does not read this frame's last output", f);
+        expect(mem.at(mem.lobes, sh.lobe_read) == (Tag{f, kTemporal}), "shade pass lobes are not this frame's", f);
+        expect(sh.gbuffer_current == t.gbuffer_current, "shade pass reads another G-buffer", f);
+        expect(sh.reservoir_write == PassSlots::no_slot && sh.lobe_write == PassSlots::no_slot && sh.initial_write == PassSlots::no_slot &&
+                   sh.gbuffer_previous == PassSlots::no_slot && sh.initial_read == PassSlots::no_slot,
+               "shade pass writes a pdfsim slot or reads a history", f);
 
         last_final = final_tag;
         last_temporal_lobes = Tag{f, kTemporal};
@@ -282,6 +290,50 @@ TEST_CASE("host.frame_context: validate names the pass and catches a zero viewpo
     const std::string e = ctx.validate();
     CHECK(e.rfind("spatial pass: ", 0) == 0);
     CHECK(e.find("spatial_samples") != std::string::npos);
+}
+
+TEST_CASE("host.frame_context: validate requires one vmf_alpha for the lobe states' writer and readers", "[host]")
+{
+    // The temporal pass packs the lobe states with its vmf_alpha; the spatial pass and shading
+    // unpack them with theirs. Each block is valid alone; together they are not.
+    PdfsimParams other = pdfsim_params_default();
+    other.vmf_alpha = 25.0f;
+    {
+        PdfsimParams sized = other;  // validate_params also wants the viewport params() fills in
+        sized.viewport_width = sized.viewport_height = 32u;
+        REQUIRE(validate_params(sized).empty());
+    }
+    REQUIRE(other.vmf_alpha != pdfsim_params_default().vmf_alpha);
+    for (Pass reader : {Pass::spatial, Pass::shade})
+    {
+        FrameContext ctx(32, 32);
+        ctx.set_params(reader, other);
+        const std::string e = ctx.validate();
+        INFO(e);
+        CHECK(e.rfind(reader == Pass::spatial ? "spatial pass: " : "shade pass: ", 0) == 0);
+        CHECK(e.find("vmf_alpha") != std::string::npos);
+        ctx.set_params(Pass::temporal, other);  // the writer agrees now
+        CHECK((reader == Pass::spatial ? ctx.validate().find("shade pass") : ctx.validate().find("spatial pass")) != std::string::npos);
+        ctx.set_params(other);                  // every pass
+        CHECK(ctx.validate().empty());
+    }
+    // No spatial dispatch: its block reads nothing, so only shading must agree.
+    FrameContext off(32, 32);
+    off.set_spatial_enabled(false);
+    off.set_params(Pass::spatial, other);
+    CHECK(off.validate().empty());
+    // The initial pass reads no lobe state: its alpha is free.
+    FrameContext initial(32, 32);
+    initial.set_separate_initial_pass(true);
+    initial.set_params(Pass::initial, other);
+    CHECK(initial.validate().empty());
+    // The shade block is its own: set_params(Pass::shade, ...) leaves the others.
+    FrameContext shade(32, 32);
+    PdfsimParams k = pdfsim_params_default();
+    k.spatial_samples = 99u;  // invalid: validate must see the shade block too
+    shade.set_params(Pass::shade, k);
+    CHECK(shade.params(Pass::spatial).spatial_samples == pdfsim_params_default().spatial_samples);
+    CHECK(shade.validate().rfind("shade pass: ", 0) == 0);
 }
 
 TEST_CASE("host.frame_context: buffer sizes", "[host]")

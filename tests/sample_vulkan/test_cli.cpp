@@ -24,6 +24,7 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--candidates 65", "--candidates"},
         {"--shader-lang metal", "--shader-lang"},
         {"--shadow-rays rtx", "--shadow-rays"},
+        {"--spatial-lobes older", "--spatial-lobes"},
         {"--shadow-rays ray-query --shader-lang hlsl", "--shadow-rays"},  // glslang's HLSL has no RayQuery
         {"--width 64 --height", "--height"},
         {"--scene '" + test_scene("malformed") + "'", "not valid JSON"},

@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 using namespace vgb_test;
 
 namespace {
@@ -33,6 +35,7 @@ void check_run(const std::string& scene, const std::string& args) {
 void every_method(const std::string& scene) {
     for (const char* m : {"none", "geometric", "material", "lin", "pdfsim", "hybrid"}) check_run(scene, std::string("--method ") + m);
     check_run(scene, "--method hybrid --shader-lang hlsl");
+    check_run(scene, "--method pdfsim --normalization pairwise_soft --spatial-lobes previous");
 }
 
 }  // namespace
@@ -63,4 +66,25 @@ TEST_CASE("sample_vulkan: --shadow-rays without ray queries on the device", "[sa
     INFO(a.output);
     REQUIRE(a.status == 0);
     CHECK(read_record(out)["shadow_rays"] == "bvh");
+}
+
+// --spatial-lobes previous (FrameContext SpatialLobes::previous_frame): the spatial pass compares
+// the lobe states of the previous frame (the history slot) instead of this frame's, so the image
+// changes; the record says which.
+TEST_CASE("sample_vulkan: --spatial-lobes previous compares the previous frame's lobe states", "[sample_vulkan][gpu]") {
+    std::vector<float> images[2];
+    const char* which[2] = {"current", "previous"};
+    for (int k = 0; k < 2; ++k) {
+        const std::string out = fresh_dir(std::string("spatial_lobes_") + which[k]);
+        RunResult r = run_sample("--scene contact --width 64 --height 48 --frames 4 --vpls 4096 --method pdfsim --spatial-lobes " +
+                                 std::string(which[k]) + " --out '" + out + "'");
+        INFO(r.output);
+        REQUIRE(r.status == 0);
+        CHECK(read_record(out)["spatial_lobes"] == which[k]);
+        images[k] = read_image(out, "beauty").rgba;
+    }
+    REQUIRE(images[0].size() == images[1].size());
+    size_t differ = 0;
+    for (size_t i = 0; i < images[0].size(); ++i) differ += images[0][i] != images[1][i];
+    CHECK(differ > 0);
 }

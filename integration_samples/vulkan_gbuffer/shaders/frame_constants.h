@@ -76,6 +76,9 @@ struct VgbFrameConstants
     pdfsim_uint4 reference;         // x: first reference sample index, y: samples in this dispatch (--reference);
                                     // z: 1 when a previous frame exists (temporal history valid);
                                     // w: the reference's random stream (above PDFSIM_RNG_STREAM_USER)
+    pdfsim_uint4 options;           // x: 1 = the spatial pass compares the previous frame's lobe states
+                                    // (VGB_B_LOBES_PREV; FrameContext SpatialLobes::previous_frame,
+                                    // --spatial-lobes previous), 0 = this frame's (VGB_B_LOBES); y, z, w: 0
 };
 
 #endif  // VGB_FRAME_CONSTANTS_H

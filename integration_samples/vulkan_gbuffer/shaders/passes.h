@@ -84,8 +84,10 @@ void vgb_pass_spatial(pdfsim_uint2 pixel)
         return;
     }
     g_vgb_rays = 0u;
-    // The pixel's own lobe state as stored, decoded like its neighbours' (PDFSIM_BRIDGE_PACKED_LOBES).
-    PdfsimSpatialResult r = pdfsim_spatial_resampling_packed(pdfsim_reservoir_unpack(g_temporal[i]), s, g_lobes[i], pixel, g_frame[0].params);
+    // The pixel's own lobe state as stored, decoded like its neighbours' (PDFSIM_BRIDGE_PACKED_LOBES),
+    // from the same slot as theirs (vgb_spatial_lobe: this frame's or the previous frame's).
+    PdfsimSpatialResult r =
+        pdfsim_spatial_resampling_packed(pdfsim_reservoir_unpack(g_temporal[i]), s, vgb_spatial_lobe(i), pixel, g_frame[0].params);
     g_reservoirs[i] = pdfsim_reservoir_pack(r.reservoir);
     pdfsim_uint k = min(g_frame[0].params.spatial_samples, PDFSIM_MAX_SPATIAL_SAMPLES);
     pdfsim_float4 d = g_debug[n + i];

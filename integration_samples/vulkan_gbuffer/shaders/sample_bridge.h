@@ -233,13 +233,22 @@ pdfsim_bool pdfsim_bridge_load_reservoir(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimRes
     return true;
 }
 
+// The lobe state the spatial pass compares at pixel index i: this frame's (VGB_B_LOBES, written by
+// this frame's temporal pass) or, with --spatial-lobes previous, the previous frame's
+// (VGB_B_LOBES_PREV, the temporal pass's history slot: FrameContext::slots(Pass::spatial).lobe_read).
+PdfsimPackedLobeState vgb_spatial_lobe(pdfsim_uint i)
+{
+    if (g_frame[0].options.x != 0u) return g_lobes_prev[i];
+    return g_lobes[i];
+}
+
 // The spatial pass reads each neighbour's 4-byte lobe state as stored (PDFSIM_BRIDGE_PACKED_LOBES,
 // set in bridge.glsl / bridge.hlsl): the stage decodes the comparison lobe straight from the bits.
 pdfsim_bool pdfsim_bridge_load_packed_lobe_state(pdfsim_int2 pixel, PDFSIM_OUT(PdfsimPackedLobeState) lobe)
 {
     lobe.data = 0u;
     if (pixel.x < 0 || pixel.y < 0 || pdfsim_uint(pixel.x) >= vgb_width() || pdfsim_uint(pixel.y) >= vgb_height()) return false;
-    lobe = g_lobes[vgb_pixel_index(pdfsim_uint2(pixel))];
+    lobe = vgb_spatial_lobe(vgb_pixel_index(pdfsim_uint2(pixel)));
     return true;
 }
 
