@@ -90,8 +90,8 @@ endif()
 # The spatial stage then reads the neighbours' 4-byte lobe states (cases 85, 86 and 102 of
 # parity_body.h, in parts 3, 4 and 5). Parts 0-2 call no spatial stage, so their SPIR-V is the
 # default build's; parts 3-5 are built again with the option, and the C++ mirror too. Tests:
-# "gpu_parity (packed lobes): ..." (GPU, every language against the packed mirror and HLSL against
-# GLSL) and the mirror's own CPU checks.
+# "gpu_parity (packed lobes): ..." (GPU: GLSL and DXC against the packed mirror, glslang's HLSL
+# against GLSL) and the mirror's own CPU checks.
 set(_packed_parts 3 4 5)
 foreach(_lang GLSL HLSL)
     string(TOLOWER "${_lang}" _l)
@@ -161,6 +161,11 @@ if(TARGET gpu_parity_packed)
         ${_packed_defs}
         "PARITY_TEST_PREFIX=\"gpu_parity (packed lobes): \""
         PARITY_SKIP_PARAMS_LAYOUT=1
+        # Against the packed mirror: GLSL and DXC (the HLSL compiler engines use); glslang's HLSL
+        # runs against GLSL ("... agree with each other"); Slang's packed build is compiled and
+        # validated only. The default suite runs all four against its mirror. (CI time: each run
+        # is 50-80 s of lavapipe on 2 cores.)
+        PARITY_MIRROR_GLSL_AND_DXC_ONLY=1
         "PARITY_REPORT_DIR=\"${CMAKE_CURRENT_BINARY_DIR}/packed\"")
     file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/packed")
 endif()

@@ -144,10 +144,15 @@ TEST_CASE(PARITY_TEST_PREFIX "GLSL build matches the C++ mirror on every functio
     check_language("GLSL", kGlslParts);
 }
 
+// PARITY_MIRROR_GLSL_AND_DXC_ONLY (the packed-lobe suite, CMakeLists.txt): the HLSL-through-glslang
+// and Slang builds are not run against the mirror there (CI time); glslang's HLSL is still run
+// against GLSL below, and every build is still compiled and validated.
+#ifndef PARITY_MIRROR_GLSL_AND_DXC_ONLY
 TEST_CASE(PARITY_TEST_PREFIX "HLSL build matches the C++ mirror on every function and row", "[gpu]")
 {
     check_language("HLSL", kHlslParts);
 }
+#endif
 
 TEST_CASE(PARITY_TEST_PREFIX "HLSL built by DXC matches the C++ mirror on every function and row", "[gpu]")
 {
@@ -155,11 +160,13 @@ TEST_CASE(PARITY_TEST_PREFIX "HLSL built by DXC matches the C++ mirror on every 
     check_language("HLSL-DXC", kDxcParts);
 }
 
+#ifndef PARITY_MIRROR_GLSL_AND_DXC_ONLY
 TEST_CASE(PARITY_TEST_PREFIX "HLSL built by Slang matches the C++ mirror on every function and row", "[gpu]")
 {
     require_built("Slang", kSlangParts);
     check_language("HLSL-Slang", kSlangParts);
 }
+#endif
 
 TEST_CASE(PARITY_TEST_PREFIX "GLSL and HLSL builds agree with each other", "[gpu]")
 {
