@@ -1,7 +1,8 @@
 # tests/sample_vulkan: the Vulkan G-buffer sample (integration_samples/vulkan_gbuffer) run as a
 # subprocess at small sizes (64x48 .. 128x96, a few frames, a few thousand VPLs) on lavapipe:
 #   sample_vulkan_cli_tests   bad input exits 2 naming the option or field (no GPU work);
-#                             the trace's metrics on hand-made images                     label cpu
+#                             the trace's metrics on hand-made images; the reference cache
+#                             under concurrent writers and readers                        label cpu
 #   sample_vulkan_tests       scenes x methods under validation, determinism, GLSL = HLSL,
 #                             reference vs closed form and its convergence, contact-shadow
 #                             behaviour of the heuristics, bias correction, the error
@@ -27,7 +28,9 @@ target_compile_definitions(sample_vulkan_support PRIVATE
     "VGB_TEST_OUT=\"${CMAKE_CURRENT_BINARY_DIR}/runs\"")
 
 pdfsim_add_catch_test(sample_vulkan_cli_tests LABEL cpu
-    SOURCES test_cli.cpp test_trace_metrics.cpp "${_vgb_dir}/trace_metrics.cpp" LIBS sample_vulkan_support)
+    SOURCES test_cli.cpp test_trace_metrics.cpp "${_vgb_dir}/trace_metrics.cpp"
+            test_reference_cache.cpp "${_vgb_dir}/reference_cache.cpp"
+    LIBS sample_vulkan_support vgb_scene)
 if(TARGET sample_vulkan_cli_tests)
     add_dependencies(sample_vulkan_cli_tests pdfsim_vulkan_gbuffer)
 endif()

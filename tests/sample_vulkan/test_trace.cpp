@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <thread>
 #include <vector>
 
 using namespace vgb_test;
@@ -229,4 +231,46 @@ TEST_CASE("sample_vulkan: a static scene's frames share one cached trace referen
     CHECK(read_record(a)["trace"]["reference_cache_hits"] == 4);
     const nlohmann::json rb = run_trace(b, "--reference-cache '" + cache + "'");
     CHECK(rb["trace"]["reference_cache_hits"] == 0);
+}
+
+TEST_CASE("sample_vulkan: runs that share one reference cache at the same time all succeed and leave a readable cache",
+          "[sample_vulkan][gpu]") {
+    // Three processes write the same five references into one folder at once (reference_cache.cpp:
+    // each writes a file of its own and renames it over the key's name). All must succeed with the
+    // same errors, leave no temporary file, and a fourth run must read every reference back.
+    const std::string cache = fresh_dir("trace_cache_shared");
+    constexpr int kRuns = 3;
+    std::string outs[kRuns];
+    RunResult results[kRuns];
+    for (int i = 0; i < kRuns; ++i) outs[i] = fresh_dir("trace_shared_" + std::to_string(i));
+    {
+        std::vector<std::thread> threads;
+        for (int i = 0; i < kRuns; ++i)
+            threads.emplace_back([&, i] { results[i] = run_sample(kArgs + " --seed 5 --reference-cache '" + cache + "' --out '" + outs[i] + "'"); });
+        for (std::thread& t : threads) t.join();
+    }
+    auto errors = [](const nlohmann::json& rec) {
+        nlohmann::json frames = rec["trace"]["frames"];
+        for (nlohmann::json& f : frames)
+            for (const char* timing : {"frame_ms", "reference_ms", "reference_cached"}) f.erase(timing);
+        return frames;
+    };
+    std::vector<nlohmann::json> recs;
+    for (int i = 0; i < kRuns; ++i) {
+        INFO("run " << i << ": " << results[i].output);
+        REQUIRE(results[i].status == 0);
+        recs.push_back(read_record(outs[i]));
+        CHECK(errors(recs[i]) == errors(recs[0]));
+    }
+    size_t files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(cache)) {
+        INFO(e.path().string());
+        CHECK(e.path().string().find(".tmp.") == std::string::npos);
+        ++files;
+    }
+    CHECK(files == 5);  // one per frame of the animated scene (every frame moves)
+    const std::string last = fresh_dir("trace_shared_last");
+    const nlohmann::json rec = run_trace(last, "--seed 5 --reference-cache '" + cache + "'");
+    CHECK(rec["trace"]["reference_cache_hits"] == 5);
+    CHECK(errors(rec) == errors(recs[0]));
 }
