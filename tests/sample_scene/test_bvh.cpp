@@ -192,6 +192,15 @@ TEST_CASE("BVH build of degenerate input: identical and denormal-close triangles
     CHECK_FALSE(scene_bvh_any_hit(glm::vec3(0.8f, 0.8f, -1.0f), glm::vec3(0, 0, 2), 1.0f, SCENE_BVH_NO_TRIANGLE));
 }
 
+// Segments per soup in the brute-force comparison: 20000, a quarter under ASan/UBSan or in
+// unoptimized builds, where the brute force over every triangle runs about 16x slower (126 s
+// against 8 s with the full count in the asan preset); the thresholds below scale with it.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__) || !defined(NDEBUG)
+constexpr int kBruteForceSegments = 5000;
+#else
+constexpr int kBruteForceSegments = 20000;
+#endif
+
 TEST_CASE("BVH any-hit equals brute force over every triangle, and the double-precision reference", "[bvh]")
 {
     std::vector<Soup> soups;
@@ -227,7 +236,7 @@ TEST_CASE("BVH any-hit equals brute force over every triangle, and the double-pr
         // Keep the segments near the objects (the floors are 20 m wide).
         lo = glm::max(lo, glm::vec3(-2.5f, -0.5f, -2.5f));
         hi = glm::min(hi, glm::vec3(2.5f, 3.0f, 2.5f));
-        for (int i = 0; i < 20000; ++i)
+        for (int i = 0; i < kBruteForceSegments; ++i)
         {
             auto point = [&] {
                 return lo + (hi - lo) * glm::vec3(rng.uniformf(), rng.uniformf(), rng.uniformf());
@@ -246,10 +255,11 @@ TEST_CASE("BVH any-hit equals brute force over every triangle, and the double-pr
             }
         }
     }
-    // The comparison means something only if both answers occur often.
-    CHECK(decided > 50000);
-    CHECK(occluded > 5000);
-    CHECK(decided - occluded > 5000);
+    // The comparison means something only if both answers occur often (of 3 x 20000 segments:
+    // more than 50000 decided by the reference, more than 5000 of each answer).
+    CHECK(decided > 3 * kBruteForceSegments * 5 / 6);
+    CHECK(occluded > 3 * kBruteForceSegments / 12);
+    CHECK(decided - occluded > 3 * kBruteForceSegments / 12);
 }
 
 TEST_CASE("No acne: points on convex objects see every direction of their outer hemisphere", "[bvh][contact]")
