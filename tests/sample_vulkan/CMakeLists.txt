@@ -9,7 +9,7 @@
 #                             trace (--trace-reference: errors, cache, seed independence)  label gpu
 #   sample_vulkan_ray_query_tests  --shadow-rays ray-query gives the shader BVH's images bit for
 #                             bit, on the lavapipe with ray queries that scripts/install-deps.sh
-#                             unpacks (PDFSIM_TOOLS_DIR/lavapipe-rq); without it the test
+#                             unpacks (PDFSIM_RAY_QUERY_ICD); without it the test
 #                             sample_vulkan.ray_query_driver_found fails and says so    label gpu
 if(NOT TARGET pdfsim_vulkan_gbuffer)
     return()
@@ -46,7 +46,7 @@ endif()
 
 # The ray-query tests need a driver with VK_KHR_ray_query: Debian 12's lavapipe has none, so they
 # run on bookworm-backports' (scripts/install-deps.sh, part 3). Missing is a failure, not a skip.
-set(_vgb_rq_icd "${PDFSIM_TOOLS_DIR}/lavapipe-rq/lvp_icd.json")
+set(_vgb_rq_icd "${PDFSIM_RAY_QUERY_ICD}")  # tests/tools/hlsl_compilers.cmake
 if(PDFSIM_GPU_TESTS)
     set(_vgb_rq_missing "")
     if(NOT EXISTS "${_vgb_rq_icd}")

@@ -4,7 +4,7 @@
 #                    columns, one row per configuration, finite numbers, the sample's trace summary
 #                    recomputed, the charts, resume, bad command lines                            label gpu
 #   sweep.devices    scripts/sweep_devices.py over sweep.tiny's output (Debian's lavapipe) and a tiny
-#                    sweep run on the lavapipe with ray queries (PDFSIM_TOOLS_DIR/lavapipe-rq, from
+#                    sweep run on the lavapipe with ray queries (PDFSIM_RAY_QUERY_ICD, from
 #                    scripts/install-deps.sh): chart, table, both devices named, SMAPE agreement,
 #                    bad command lines                                                           label gpu
 # The scripts need /usr/bin/python3 (numpy and matplotlib; a pyenv python3 on PATH lacks them).
@@ -28,7 +28,7 @@ if(TARGET pdfsim_vulkan_gbuffer AND PDFSIM_GPU_TESTS)
     add_test(NAME sweep.devices
         COMMAND "${_sweep_python}" "${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_devices.py"
             --sample "$<TARGET_FILE:pdfsim_vulkan_gbuffer>" --first "${CMAKE_CURRENT_BINARY_DIR}/tiny"
-            --icd "${PDFSIM_TOOLS_DIR}/lavapipe-rq/lvp_icd.json" --out "${CMAKE_CURRENT_BINARY_DIR}/devices")
+            --icd "${PDFSIM_RAY_QUERY_ICD}" --out "${CMAKE_CURRENT_BINARY_DIR}/devices")
     set_tests_properties(sweep.devices PROPERTIES LABELS gpu TIMEOUT 600
         REQUIRED_FILES "$<TARGET_FILE:pdfsim_vulkan_gbuffer>" FIXTURES_REQUIRED sweep_tiny_output)
 endif()

@@ -24,11 +24,26 @@ endif()
 set(PDFSIM_TOOLS_DIR "${_pdfsim_tools_default}" CACHE PATH
     "Where scripts/install-deps.sh put DXC and Slang (PDFSIM_TOOLS_DIR in its environment)")
 
-# Pinned versions: the folders install-deps.sh writes.
-set(PDFSIM_DXC_DIR "${PDFSIM_TOOLS_DIR}/dxc-1.8-fd7e54bc")
-set(PDFSIM_SLANG_DIR "${PDFSIM_TOOLS_DIR}/slang-2026.12")
+# Pinned versions: the folders install-deps.sh writes, named in scripts/tool-pins.sh (read here
+# line by line: pdfsim_<name>="<value>").
+set(_pdfsim_pins_file "${PROJECT_SOURCE_DIR}/scripts/tool-pins.sh")
+set_property(DIRECTORY "${PROJECT_SOURCE_DIR}" APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_pdfsim_pins_file}")
+file(STRINGS "${_pdfsim_pins_file}" _pdfsim_pins REGEX "^pdfsim_[a-z_]+=\"[^\"]*\"")
+foreach(_pin IN LISTS _pdfsim_pins)
+    string(REGEX MATCH "^(pdfsim_[a-z_]+)=\"([^\"]*)\"" _m "${_pin}")
+    set(_pin_${CMAKE_MATCH_1} "${CMAKE_MATCH_2}")
+endforeach()
+foreach(_name dxc_folder slang_version slang_folder lavapipe_rq_folder)
+    if(NOT _pin_pdfsim_${_name})
+        message(FATAL_ERROR "${_pdfsim_pins_file}: no pdfsim_${_name}=\"...\" line")
+    endif()
+endforeach()
+set(PDFSIM_DXC_DIR "${PDFSIM_TOOLS_DIR}/${_pin_pdfsim_dxc_folder}")
+set(PDFSIM_SLANG_DIR "${PDFSIM_TOOLS_DIR}/${_pin_pdfsim_slang_folder}")
+# The Vulkan sample's ray-query tests run on this ICD (install-deps.sh, part 3).
+set(PDFSIM_RAY_QUERY_ICD "${PDFSIM_TOOLS_DIR}/${_pin_pdfsim_lavapipe_rq_folder}/lvp_icd.json")
 set(PDFSIM_DXC_LIBRARY "${PDFSIM_DXC_DIR}/lib/libdxcompiler.so")
-set(PDFSIM_SLANG_LIBRARY "${PDFSIM_SLANG_DIR}/lib/libslang-compiler.so.0.2026.12")
+set(PDFSIM_SLANG_LIBRARY "${PDFSIM_SLANG_DIR}/lib/libslang-compiler.so.0.${_pin_pdfsim_slang_version}")
 
 set(PDFSIM_HLSL_COMPILERS GLSLANG)
 set(PDFSIM_DXC_SLANG_MISSING "")
