@@ -325,6 +325,42 @@ TEST_CASE("stage contracts: the independent estimator sample does not share the 
 // same with lambda = 0 (f = 1). Mutations caught: both poses read with the same previous_frame flag
 // (no reduction); the current direction measured from the current surface (camera motion reduces).
 // ---------------------------------------------------------------------------------------------
+// The temporal merge's inputs shared by the lobe-reduction cases below: this frame's one-sample
+// reservoir (light 100), a found history at the same surface (light 101, M 5, W history_w) with a
+// lobe of 10 frames and weight 8, and a valid history without an estimator sample.
+struct MergeFixture
+{
+    PdfsimReservoir current;
+    PdfsimTemporalHistory history;
+    PdfsimTemporalInput input;
+};
+MergeFixture merge_fixture(float history_w)
+{
+    MergeFixture fx;
+    fx.current = pdfsim_reservoir_empty();
+    fx.current.light_id = 100u;
+    fx.current.light_uv = pdfsim_float2(0.5f, 0.5f);
+    fx.current.target = 1.0f;
+    fx.current.W = 1.0f;
+    fx.current.M = 1.0f;
+    PdfsimTemporalHistory& h = fx.history;
+    h.found = true;
+    h.pixel = pdfsim_int2(4, 4);
+    h.surface = flat_surface(glm::vec3(0.0f));
+    h.reservoir = fx.current;
+    h.reservoir.light_id = 101u;
+    h.reservoir.W = history_w;
+    h.reservoir.M = 5.0f;
+    h.lobe.mean = glm::vec3(0.0f, 0.0f, 0.9f);
+    h.lobe.weight = 8.0f;
+    h.lobe.count = 10.0f;
+    h.surfaces_loaded = 1u;
+    fx.input.history_valid = true;
+    fx.input.estimator_dir = glm::vec3(0.0f, 0.0f, 1.0f);
+    fx.input.estimator_weight = 0.0f;
+    return fx;
+}
+
 TEST_CASE("stage contracts: the temporal merge reduces the history lobe by the light's motion only", "[stages][cpu]")
 {
     reset_state();
@@ -350,27 +386,10 @@ TEST_CASE("stage contracts: the temporal merge reduces the history lobe by the l
         PdfsimParams p = base_params();
         p.moving_light_lambda = c.lambda;
         p.normalization = PDFSIM_NORMALIZATION_PAIRWISE;
-        PdfsimReservoir current = pdfsim_reservoir_empty();
-        current.light_id = 100u;
-        current.light_uv = pdfsim_float2(0.5f, 0.5f);
-        current.target = 1.0f;
-        current.W = 1.0f;
-        current.M = 1.0f;
-        PdfsimTemporalHistory h;
-        h.found = true;
-        h.pixel = pdfsim_int2(4, 4);
-        h.surface = flat_surface(glm::vec3(0.0f));
-        h.reservoir = current;
-        h.reservoir.light_id = 101u;
-        h.reservoir.M = 5.0f;
-        h.lobe.mean = glm::vec3(0.0f, 0.0f, 0.9f);
-        h.lobe.weight = 8.0f;
-        h.lobe.count = 10.0f;
-        h.surfaces_loaded = 1u;
-        PdfsimTemporalInput in;
-        in.history_valid = true;
-        in.estimator_dir = glm::vec3(0.0f, 0.0f, 1.0f);
-        in.estimator_weight = 0.0f;
+        const MergeFixture fx = merge_fixture(1.0f);
+        const PdfsimReservoir& current = fx.current;
+        const PdfsimTemporalHistory& h = fx.history;
+        const PdfsimTemporalInput& in = fx.input;
         const PdfsimTemporalResult r =
             pdfsim_temporal_merge(current, flat_surface(c.surface_now), h, in, pdfsim_uint2(4u, 4u), p);
         const glm::dvec3 a = glm::normalize(glm::dvec3(light_prev)), b = glm::normalize(glm::dvec3(c.light_now));
@@ -433,29 +452,11 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
             p.visibility_change_factor = c.factor;
             p.visibility_reuse = c.visibility_reuse;
             p.bias_correction = c.bias_correction;
-            PdfsimReservoir current = pdfsim_reservoir_empty();
-            current.light_id = 100u;
-            current.light_uv = pdfsim_float2(0.5f, 0.5f);
-            current.target = 1.0f;
-            current.W = 1.0f;
-            current.M = 1.0f;
-            PdfsimTemporalHistory h;
-            h.found = true;
-            h.pixel = pdfsim_int2(4, 4);
-            h.surface = flat_surface(glm::vec3(0.0f));
-            h.reservoir = current;
-            h.reservoir.light_id = 101u;
-            h.reservoir.W = c.history_w;
-            h.reservoir.M = 5.0f;
-            h.lobe.mean = glm::vec3(0.0f, 0.0f, 0.9f);
-            h.lobe.weight = 8.0f;
-            h.lobe.count = 10.0f;
-            h.surfaces_loaded = 1u;
-            if (c.current_empty) current = pdfsim_reservoir_empty();
-            PdfsimTemporalInput in;
-            in.history_valid = true;
-            in.estimator_dir = glm::vec3(0.0f, 0.0f, 1.0f);
-            in.estimator_weight = 0.0f;
+            MergeFixture fx = merge_fixture(c.history_w);
+            if (c.current_empty) fx.current = pdfsim_reservoir_empty();
+            const PdfsimReservoir& current = fx.current;
+            const PdfsimTemporalHistory& h = fx.history;
+            const PdfsimTemporalInput& in = fx.input;
             const PdfsimTemporalResult r = pdfsim_temporal_merge(current, flat_surface(glm::vec3(0.0f)), h, in, pdfsim_uint2(4u, 4u), p);
             INFO(c.name << " (normalization " << norm << "): count " << r.lobe.count << " (expected " << 10.0 * c.expect_f + 1.0
                         << "), weight " << r.lobe.weight << " (expected " << 8.0 * c.expect_f << "), shadow_rays " << r.shadow_rays
