@@ -30,10 +30,14 @@ VIS_ALL = VIS_REUSE + [("adaptive", 1.0), ("none", 1.0)]
 # would only repeat that method's default run).
 VARIANTS = {
     "default": ([], METHODS),
-    # The talk counts the hybrid's history by the reservoir's M (N0 = 20 candidates); the SDK
-    # default counts lobe frames (docs/math.md s.8).
-    "talk": (["--hybrid-count", "reservoir"], ["hybrid"]),
-    # cpu_frame --sweep found N0 = 8 frames better than 20 for the lobe count (docs/math.md s.8).
+    # The talk counts the hybrid's history by the reservoir's M (N0 = 20 candidates) and, as RTXDI,
+    # keeps a temporal history of 20; the SDK default counts lobe frames (docs/math.md s.8) with
+    # N0 = 4 and a history cap of 4 (docs/results.md "Shorter histories").
+    "talk": (["--hybrid-count", "reservoir", "--n0", "20", "--history-cap", "20"], ["hybrid"]),
+    # The SDK's defaults before the shorter history: lobe count, N0 = 20, history cap 20.
+    "before": (["--n0", "20", "--history-cap", "20"], ["hybrid"]),
+    # RTXDI's temporal history cap of 20 with every other default.
+    "h20": (["--history-cap", "20"], ["geometric", "pdfsim", "hybrid"]),
     "n0-8": (["--n0", "8"], ["hybrid"]),
     # The moving-light count reduction off (lambda = 0): chart 3's comparison on the animated scene.
     "no-lambda": (["--moving-light-lambda", "0"], ["pdfsim", "hybrid"]),
@@ -73,17 +77,18 @@ def _modes():
                      vpl_counts=[1000, 100000, 1000000], base=(96, 54)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
-    # the hybrid's lobe count needs about N0 = 20 frames to lean on the PDF similarity.
+    # the talk's and the previous default's N0 = 20 need about 20 frames to lean on the PDF similarity.
     study = dict(
         width=128, height=72, frames=32, warmup=16, seeds=[1, 2], trace=512, vpls=None,
         groups=[
             group(["contact"], METHODS, VIS_ALL),
             group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS,
                   seeds=[1]),
-            group(["contact"], ["pdfsim", "hybrid"], [("reuse", 1.0)], variants=["talk", "n0-8", "hard", "independent"]),
+            group(["contact"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)],
+                  variants=["talk", "before", "h20", "n0-8", "hard", "independent"]),
             group(["animated"], METHODS, [("reuse", 1.0)]),
             group(["animated"], ["geometric", "hybrid"], [("adaptive", 1.0)]),
-            group(["animated"], ["pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk"]),
+            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20"]),
             group(["glossy"], METHODS, [("reuse", 1.0)], seeds=[1]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,

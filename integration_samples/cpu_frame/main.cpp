@@ -24,8 +24,9 @@ using namespace pdfsim_cpu_scene;
 
 struct Options
 {
-    // 32 frames: the hybrid's blend (N0 = 20 on the lobe count) reaches the similarity only at
-    // frame 21, so a shorter default would show the geometric test under another name.
+    // 32 frames: with the talk's N0 = 20 (--hybrid-scale 20) the hybrid's blend reaches the
+    // similarity only at frame 21, so a shorter default would show the geometric test under
+    // another name (the SDK default N0 = 4 gets there at frame 5).
     std::uint32_t frames = 32;
     int size = 64;
     std::string out = "pdfsim_cpu_frame_out";
@@ -62,7 +63,7 @@ void print_usage(std::FILE* f)
                  "  --quadrature N      reference points per light side, 4..512 (default 48)\n"
                  "  --beta X            similarity exponent (SDK default 30)\n"
                  "  --alpha X           vMF smoothing sharpness (SDK default 100; 0 = off)\n"
-                 "  --hybrid-scale X    hybrid count scale N0 (SDK default 20)\n"
+                 "  --hybrid-scale X    hybrid count scale N0 (SDK default 4)\n"
                  "  --radius X          spatial radius in pixels (default size / 8)\n"
                  "  --estimator S       shared or independent (SDK default shared)\n"
                  "  --no-visibility-reuse  do not shadow-test the initial sample\n"

@@ -191,8 +191,8 @@ PDFSIM_FUNC pdfsim_bool pdfsim_heuristic_uses_lobes(PdfsimParams p)
 // both comparison lobes supplied (pdfsim_comparison_lobe of a.lobe and b.lobe, or
 // pdfsim_comparison_lobe_unpack; they are read only when pdfsim_heuristic_uses_lobes(p)). The
 // lobes go through pdfsim_comparison_acceptance. The hybrid runs only the test its blend factor
-// needs: the geometric one alone at c = 0, the similarity alone at c = 1 (a converged pixel holds
-// count = estimator_cap + 1 = 21, so c = (21 - 1) / 20 = 1 at the defaults). An unknown heuristic value accepts
+// needs: the geometric one alone at c = 0, the similarity alone at c = 1 (from count N0 + 1 = 5 on at
+// the defaults; a converged pixel holds count = estimator_cap + 1 = 21). An unknown heuristic value accepts
 // (weight 1). In [0, 1].
 PDFSIM_FUNC pdfsim_float pdfsim_acceptance_with_lobes(PdfsimNeighborInfo a, PdfsimNeighborInfo b, PdfsimVmf lobe_a,
                                                      PdfsimVmf lobe_b, PdfsimParams p)

@@ -79,12 +79,16 @@ struct PdfsimParams
     pdfsim_float hard_threshold;    // S^beta threshold in HARD mode; 0.5 [design model]
     pdfsim_uint large_sharpness_approx;  // 1: spherical-Gaussian form of S [Iwasaki 2012]; default 0 (exact, docs/math.md s.4)
     pdfsim_float hybrid_count_scale;  // N0 in c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), in frames (LOBE) or
-                                      // candidates (RESERVOIR); 20 [talk, 2nd-hand, stated for M; not re-tuned
-                                      // for LOBE: cpu_frame --sweep found 8 better there, docs/math.md s.8]
+                                      // candidates (RESERVOIR); 4 [measured here with history_cap 4: cold start
+                                      // in 7 frames instead of 22, docs/results.md "Shorter histories"; the talk's
+                                      // 20 (2nd-hand, stated for M) is the comparison mode]
     pdfsim_float estimator_cap;     // history count cap of the estimator, frames; 20 [2nd-hand]; 1..30.75 (packed count <= 31.75)
 
     pdfsim_float moving_light_lambda;  // lambda in exp(lambda (dot - 1)); 1000 [2nd-hand]; 0 turns it off
-    pdfsim_float history_cap;       // temporal M cap, in units of the current M; 20 [RTXDI]
+    pdfsim_float history_cap;       // temporal M cap, in units of the current M; 4 [measured here: with visibility
+                                    // reuse a light sample that leaked into a pixel stays for about this many frames;
+                                    // 4 instead of RTXDI's 20 lowers SMAPE 15-30 % on every sample scene and every
+                                    // heuristic, docs/results.md "Shorter histories"; RTXDI's 20 is the comparison mode]
     pdfsim_uint initial_candidates; // RIS candidates per pixel, 1..PDFSIM_MAX_INITIAL_CANDIDATES; 32 [chosen here;
                                     // Bitterli 2020 used 32]
     pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4 [the talk's 5 rpp
@@ -160,10 +164,10 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.vmf_beta = 30.0f;
     p.hard_threshold = 0.5f;
     p.large_sharpness_approx = 0u;
-    p.hybrid_count_scale = 20.0f;
+    p.hybrid_count_scale = 4.0f;
     p.estimator_cap = 20.0f;
     p.moving_light_lambda = 1000.0f;
-    p.history_cap = 20.0f;
+    p.history_cap = 4.0f;
     p.initial_candidates = 32u;
     p.spatial_samples = 4u;
     p.spatial_radius = 30.0f;

@@ -236,6 +236,7 @@ TEST_CASE("core.heuristics: hybrid blend by accumulated count", "[core][heuristi
     PdfsimLobeState la = estimate({{A, true}}, 2000.0, 30, rng), lb = estimate({{A, false}, {B, true}}, 2000.0, 30, rng);
     const PdfsimSurfaceInfo flat = surface({0, 0, 1}, 5.0f);
     PdfsimParams p = pdfsim_params_default();
+    p.hybrid_count_scale = 20.0f;  // the talk's N0 (the default is 4): counts 1, 11, 21 give c = 0, 1/2, 1
     p.heuristic = PDFSIM_HEURISTIC_SIMILARITY;
     const double sim = pdfsim_acceptance(neighbor(flat, la), neighbor(flat, lb), p);
     REQUIRE(sim < 0.01);
@@ -517,7 +518,7 @@ TEST_CASE("core.heuristics: pdfsim_acceptance dispatches every PDFSIM_HEURISTIC_
 {
     // Two pixels chosen so every heuristic gives a different answer: same geometry, different
     // roughness (material rejects), rough enough and far enough for Lin, lobes 3 degrees apart
-    // (similarity in the middle), lobe counts 11 (hybrid c = 1/2). Expected values from the
+    // (similarity in the middle), lobe counts 3 (hybrid c = 1/2 at the default N0 = 4). Expected values from the
     // definitions; the similarity from the double reference. Then the same with geometry failing.
     const D3 A = coretest::normalized(D3{0.2, 0.1, 1.0});
     PdfsimLobeState la, lb;
@@ -525,8 +526,9 @@ TEST_CASE("core.heuristics: pdfsim_acceptance dispatches every PDFSIM_HEURISTIC_
     coretest::Rng axis_rng(9);
     lb.mean = coretest::to_f3(coretest::perturb(A, 0.02, axis_rng) * coretest::banerjee_r(80.0));
     la.weight = lb.weight = 5.0f;
-    la.count = lb.count = 11.0f;
+    la.count = lb.count = 3.0f;
     PdfsimParams p = pdfsim_params_default();
+    REQUIRE(p.hybrid_count_scale == 4.0f);
     const double sim = acceptance_of(la, lb, p);
     REQUIRE(sim > 0.05);
     REQUIRE(sim < 0.95);

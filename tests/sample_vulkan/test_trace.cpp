@@ -200,10 +200,10 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
     CHECK(p["estimator_sample"] == 1);  // PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT
     const nlohmann::json& d = ra["params"];
     CHECK(d["hybrid_count"] == 0);
-    CHECK(d["hybrid_count_scale"] == 20.0);
+    CHECK(d["hybrid_count_scale"] == 4.0);
     CHECK(d["moving_light_lambda"] == 1000.0);
     CHECK(d["estimator_cap"] == 20.0);
-    CHECK(d["history_cap"] == 20.0);
+    CHECK(d["history_cap"] == 4.0);
     CHECK(d["vmf_alpha"] == 100.0);
     CHECK(d["vmf_beta"] == 30.0);
     CHECK(d["acceptance"] == 0);

@@ -173,7 +173,7 @@ TEST_CASE("few samples: with counts of 1 the hybrid is the geometric test, bit f
 
 TEST_CASE("few samples: the blend at counts 1, 2 and N0 + 1", "[stability][few_samples]")
 {
-    const double n0 = 20.0;  // hybrid_count_scale default (docs/math.md s.8)
+    const double n0 = double(pdfsim_params_default().hybrid_count_scale);  // the default, 4 (docs/math.md s.8)
     // c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), recomputed in double.
     auto c_ref = [&](double na, double nb) { return std::clamp((std::min(na, nb) - 1.0) / n0, 0.0, 1.0); };
     const double counts[] = {1.0, 2.0, n0 + 1.0};

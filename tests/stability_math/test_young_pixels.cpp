@@ -28,7 +28,7 @@ namespace {
 
 constexpr int kTrials = 4000;
 constexpr double kCap = 20.0;  // estimator_cap default
-constexpr double kN0 = 20.0;   // hybrid_count_scale default
+const double kN0 = double(pdfsim_params_default().hybrid_count_scale);  // hybrid_count_scale default (4)
 
 // The estimator's update in double, written from docs/math.md s.7: shorten a history longer than
 // the cap to the cap (weight scaled alike), then the running mean with unit weights.

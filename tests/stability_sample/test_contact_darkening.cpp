@@ -39,10 +39,12 @@ TEST_CASE("stability_sample: 2 rpp under 1/M - the hybrid darkens contact shadow
     };
     const Variant variants[] = {
         {"geometric", "--method geometric"},
-        {"hybrid lobe N0=20 (default)", "--method hybrid"},
-        {"hybrid M N0=20 (talk)", "--method hybrid --hybrid-count reservoir"},
+        {"hybrid lobe N0=4 h4 (default)", "--method hybrid"},
+        {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20"},
     };
-    // (N0 = 1 is left out for time: measured -0.0027 +- 0.0007, minus geometric +0.0145 +- 0.0050.)
+    // (Measured with the previous defaults, N0 = 20 and history cap 20: geometric -0.0172 +- 0.0042,
+    // the hybrid minus geometric +0.0079 +- 0.0020. With the shorter history geometric darkens less,
+    // -0.0069, and the hybrid minus geometric is +0.0048.)
     std::vector<std::vector<double>> bias;
     for (const Variant& v : variants) {
         std::vector<double> b;

@@ -1,8 +1,9 @@
 // test_disocclusion.cpp - issue 7 on the Vulkan sample: cold start and disocclusion, on
 // scenes/disocclusion.json (a panel hides a third of the view for frames 0..31 and is gone from
 // frame 32; lights static). Variants: geometric, the hybrid as shipped (driven by the lobe's
-// frame count, N0 = 20), the talk's hybrid (driven by the reservoir's M, --hybrid-count
-// reservoir) and the proposed default N0 = 1, each on kSeeds seeds, one run of frames
+// frame count, N0 = 4, temporal history cap 4), the talk's hybrid (driven by the reservoir's M,
+// --hybrid-count reservoir, with the talk's N0 = 20 and RTXDI's history cap of 20) and the
+// previous default (lobe count, N0 = 20, history cap 20), each on kSeeds seeds, one run of frames
 // 0..kLastFrame each.
 //
 // The revealed pixels' error at every age, exactly, from the trace's age histogram (pixel-
@@ -14,12 +15,13 @@
 //
 // Asserted (issue 7):
 //  - cold start (frames 0..31): the per-frame SMAPE, mean over the seeds, is within 10 % of its
-//    steady value (mean of frames 24..31) by frame 7 (8 frames). The default N0 = 20 needs 22
-//    frames (the blend reaches the similarity at lobe count 21, and what the geometric test let
-//    into the temporal history stays there for the history cap, 20 frames); N0 = 1 (c = 1 from
-//    the second frame) needs 5: asserted with N0 = 1, the default reported (CHECK_NOFAIL);
+//    steady value (mean of frames 24..31) by frame 7 (8 frames): asserted for the default
+//    (measured: frame 7). N0 = 20 with a history cap of 20 needs 22 frames (the blend reaches the
+//    similarity at lobe count 21, and what the geometric test let into the temporal history stays
+//    there for about the history cap, 20 frames): the talk's and the previous default, reported
+//    (CHECK_NOFAIL);
 //  - disocclusion: at every age 1..15 the revealed pixels' SMAPE of each hybrid variant is at
-//    most geometric's + 0.02 (the issue's 2 % SMAPE; the seed-to-seed standard error of the
+//    most geometric's + 0.02, geometric run with the variant's history cap (the issue's 2 % SMAPE; the seed-to-seed standard error of the
 //    difference is printed: below 0.007 at every age);
 //  - "returns to steady error within as many frames as geometric": steady = the same pixels'
 //    SMAPE at the last frame (age 25: the lobe count is capped at 21, the hybrid all similarity),
@@ -51,14 +53,19 @@ struct Variant {
     const char* name;
     const char* args;
 };
-// 0 geometric, 1 the default, 2 the talk's version, 3 the proposed default (N0 = 1).
+// 0 geometric, 1 the default, 2 the talk's version, 3 the previous default, 4 geometric with the
+// history cap of 2 and 3 (their baseline: a shorter cap helps geometric's revealed pixels too).
 const Variant kVariants[] = {
     {"geometric", "--method geometric"},
-    {"hybrid lobe N0=20 (default)", "--method hybrid"},
-    {"hybrid M N0=20 (talk)", "--method hybrid --hybrid-count reservoir"},
-    {"hybrid lobe N0=1 (proposed)", "--method hybrid --n0 1"},
+    {"hybrid lobe N0=4 h4 (default)", "--method hybrid"},
+    {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20"},
+    {"hybrid lobe N0=20 h20 (before)", "--method hybrid --n0 20 --history-cap 20"},
+    {"geometric h20", "--method geometric --history-cap 20"},
 };
-enum { kGeometric = 0, kDefault = 1, kTalk = 2, kProposed = 3 };
+enum { kGeometric = 0, kDefault = 1, kTalk = 2, kBefore = 3, kGeometric20 = 4 };
+// The geometric run a hybrid variant is compared with (same history cap).
+size_t base_of(size_t vi) { return vi == kTalk || vi == kBefore ? size_t(kGeometric20) : size_t(kGeometric); }
+bool is_geometric(size_t vi) { return vi == kGeometric || vi == kGeometric20; }
 
 // SMAPE over the pixels of `mask`: mean over pixels and RGB of 2|a - r| / (|a| + |r|), 0 where
 // both are 0 (the trace's definition).
@@ -143,16 +150,17 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
                     kVariants[vi].name, curve[0], curve[3], curve[7], steady, rec);
     }
     {
-        INFO("cold start: first frame within 10 % of steady, proposed N0 = 1: " << cold_recover[kProposed]);
-        CHECK(cold_recover[kProposed] <= 7);
+        INFO("cold start: first frame within 10 % of steady, the default (N0 = 4, history cap 4): " << cold_recover[kDefault]);
+        CHECK(cold_recover[kDefault] <= 7);
     }
     {
-        INFO("KNOWN FAILURE (reported, not counted): the default N0 = 20 is within 10 % of steady only from frame "
-             << cold_recover[kDefault] << " (talk's: " << cold_recover[kTalk] << ")");
-        std::printf("KNOWN FAILURE (not counted): cold start within 10 %% of steady from frame %d with the default N0 = 20, "
-                    "%d with the talk's version (asserted: %d with N0 = 1)\n", cold_recover[kDefault], cold_recover[kTalk],
-                    cold_recover[kProposed]);
-        CHECK_NOFAIL(cold_recover[kDefault] <= 7);
+        INFO("KNOWN FAILURE (reported, not counted): N0 = 20 with history cap 20 is within 10 % of steady only from frame "
+             << cold_recover[kBefore] << " (talk's: " << cold_recover[kTalk] << ")");
+        std::printf("KNOWN FAILURE (not counted): cold start within 10 %% of steady from frame %d with the previous default "
+                    "(N0 = 20, history cap 20), %d with the talk's version (asserted: %d with the default)\n",
+                    cold_recover[kBefore], cold_recover[kTalk], cold_recover[kDefault]);
+        CHECK_NOFAIL(cold_recover[kBefore] <= 7);
+        CHECK_NOFAIL(cold_recover[kTalk] <= 7);
     }
 
     // ---- disocclusion: every age -----------------------------------------------------------------
@@ -170,15 +178,18 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
         std::printf("; within 10 %% from age %d\n", rec);
         recover.push_back(rec < 0 ? kAges + 1 : rec);
     }
-    for (size_t vi = 1; vi < all.size(); ++vi)
+    for (size_t vi = 1; vi < all.size(); ++vi) {
+        if (is_geometric(vi)) continue;
+        const size_t g = base_of(vi);
         for (int age = 1; age <= kAges; ++age) {
             std::vector<double> d;
-            for (size_t s = 0; s < kSeeds.size(); ++s) d.push_back(all[vi].revealed[s][size_t(age - 1)] - all[0].revealed[s][size_t(age - 1)]);
+            for (size_t s = 0; s < kSeeds.size(); ++s) d.push_back(all[vi].revealed[s][size_t(age - 1)] - all[g].revealed[s][size_t(age - 1)]);
             if (age == 1 || age == 2 || age == 5 || age == 15)
-                std::printf("  %-28s minus geometric at age %2d: %s\n", kVariants[vi].name, age, describe(d).c_str());
-            INFO(kVariants[vi].name << " minus geometric at age " << age << ": " << describe(d));
+                std::printf("  %-28s minus %s at age %2d: %s\n", kVariants[vi].name, kVariants[g].name, age, describe(d).c_str());
+            INFO(kVariants[vi].name << " minus " << kVariants[g].name << " at age " << age << ": " << describe(d));
             CHECK(mean(d) <= 0.02);
         }
+    }
     // "Returns to steady error within as many frames as geometric does", read two ways:
     //  (a) each method within 10 % of its OWN steady error: geometric's revealed error is already
     //      near its steady one at age 1 (it hardly improves with age), while the hybrid starts at
@@ -186,9 +197,9 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
     //      hold for any hybrid setting; reported (CHECK_NOFAIL), not counted;
     //  (b) the hybrid within 10 % of GEOMETRIC's steady error (or below) at every age from the age
     //      at which geometric gets there: asserted.
-    const double geo_steady = mean(all[kGeometric].steady);
-    for (size_t vi : {size_t(kDefault), size_t(kProposed)})
-        for (int age = recover[kGeometric]; age <= kAges; ++age) {
+    for (size_t vi : {size_t(kDefault), size_t(kBefore)})
+        for (int age = recover[base_of(vi)]; age <= kAges; ++age) {
+            const double geo_steady = mean(all[base_of(vi)].steady);
             std::vector<double> s;
             for (const auto& r : all[vi].revealed) s.push_back(r[size_t(age - 1)]);
             INFO(kVariants[vi].name << " at age " << age << ": " << describe(s) << " against 1.1 x geometric's steady "
@@ -196,12 +207,13 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
             CHECK(mean(s) <= 1.1 * geo_steady);
         }
     INFO("age from which the revealed pixels are within 10 % of their own steady error: default " << recover[kDefault]
-         << ", proposed " << recover[kProposed] << ", talk's " << recover[kTalk] << ", geometric " << recover[kGeometric]
-         << " (" << kAges + 1 << ": not within " << kAges << ")");
-    std::printf("KNOWN FAILURE (not counted): revealed pixels within 10 %% of their own steady error from age: default %d, "
-                "proposed %d, talk's %d, geometric %d (%d: not by age %d)\n",
-                recover[kDefault], recover[kProposed], recover[kTalk], recover[kGeometric], kAges + 1, kAges);
+         << ", before " << recover[kBefore] << ", talk's " << recover[kTalk] << ", geometric " << recover[kGeometric]
+         << ", geometric h20 " << recover[kGeometric20] << " (" << kAges + 1 << ": not within " << kAges << ")");
+    std::printf("%srevealed pixels within 10 %% of their own steady error from age: default %d, "
+                "before %d, talk's %d, geometric %d, geometric h20 %d (%d: not by age %d)\n",
+                recover[kDefault] <= recover[kGeometric] ? "" : "KNOWN FAILURE (not counted): ",
+                recover[kDefault], recover[kBefore], recover[kTalk], recover[kGeometric], recover[kGeometric20], kAges + 1, kAges);
     CHECK_NOFAIL(recover[kDefault] <= recover[kGeometric]);
-    CHECK_NOFAIL(recover[kProposed] <= recover[kGeometric]);
+    CHECK_NOFAIL(recover[kBefore] <= recover[kGeometric20]);
     CHECK(recover[kGeometric] <= kAges);
 }

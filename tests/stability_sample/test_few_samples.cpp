@@ -6,7 +6,7 @@
 // hybrid's weight is the geometric one bit for bit (pdfsim_accept_hybrid(g, s, 0) = g, g in
 // {0, 1}), and neither test draws random numbers, so the images must be identical: beauty.exr
 // and m.exr of the last frame compared exactly, for the hybrid driven by the lobe count (default)
-// and by the reservoir's M (the talk's) at N0 = 20, and the proposed N0 = 1. That the comparison can fail:
+// (N0 = 4) and by the reservoir's M (the talk's, N0 = 20, history cap 20), and N0 = 1. That the comparison can fail:
 // --method none (accept every neighbour) gives a different image here (asserted too).
 #include "stability_support.hpp"
 
@@ -55,7 +55,7 @@ TEST_CASE("stability_sample: few samples - with counts of 1 everywhere the hybri
     REQUIRE(geo.age[0].pixels == surface);
 
     const vgb::ImageRGBA geo_beauty = vgb_test::read_image(geo.dir, "beauty"), geo_m = vgb_test::read_image(geo.dir, "m");
-    for (const char* variant : {"--method hybrid", "--method hybrid --hybrid-count reservoir", "--method hybrid --n0 1"}) {
+    for (const char* variant : {"--method hybrid", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20", "--method hybrid --n0 1"}) {
         // The shipped variant with the trace: every frame's SMAPE must be geometric's too (the
         // images compared are the last frame's; with no history, earlier frames do not feed it).
         const bool traced = std::string(variant) == "--method hybrid";
