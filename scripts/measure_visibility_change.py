@@ -83,15 +83,20 @@ def main():
     seeds = [int(s) for s in a.seeds.split(",")]
     cache = os.path.join(a.out, "reference_cache")
     os.makedirs(cache, exist_ok=True)
-    modes = [("hybrid lobe N0=20", ["--method", "hybrid"]),
-             ("hybrid M N0=20 (talk)", ["--method", "hybrid", "--hybrid-count", "reservoir"]),
-             ("hybrid lobe N0=1", ["--method", "hybrid", "--n0", "1"]),
+    # The defaults (lobe count, N0 = 4, history cap 4), the talk's version and the previous defaults
+    # (N0 = 20, RTXDI's history cap of 20; compared with geometric at that cap too).
+    h20 = ["--n0", "20", "--history-cap", "20"]
+    modes = [("hybrid lobe N0=4 h4 (default)", ["--method", "hybrid"]),
+             ("hybrid M N0=20 h20 (talk)", ["--method", "hybrid", "--hybrid-count", "reservoir"] + h20),
+             ("hybrid lobe N0=20 h20 (before)", ["--method", "hybrid"] + h20),
              ("pdfsim (similarity alone)", ["--method", "pdfsim"])]
     geo = ("geometric", ["--method", "geometric"])
+    geo20 = ("geometric h20", ["--method", "geometric", "--history-cap", "20"])
     summary = {}
 
     def variants(with_similarity=True):
         yield geo[0], geo[1]
+        yield geo20[0], geo20[1]
         for name, args in modes:
             if not with_similarity and args == ["--method", "pdfsim"]:
                 continue
@@ -103,9 +108,12 @@ def main():
     for name, args in variants():
         occ[name] = [masked_mean(run(a.exe, a.out, "occluder_slide.json", args, 28, s, cache), "smape_changed", "changed_pixels", 16, 27)
                      for s in seeds]
+    def base(name):  # the geometric run with the same history cap
+        return "geometric h20" if "h20" in name else "geometric"
+
     for name, v in occ.items():
-        d = [x - g for x, g in zip(v, occ["geometric"])]
-        print("  %-34s %s   minus geometric %s%s" % (name, fmt(v), fmt(d), "" if mean(d) <= 2 * se(d) else "  (worse)"))
+        d = [x - g for x, g in zip(v, occ[base(name)])]
+        print("  %-34s %s   minus %s %s%s" % (name, fmt(v), base(name), fmt(d), "" if mean(d) <= 2 * se(d) else "  (worse)"))
     summary["occluder_smape_changed"] = occ
 
     print("== moving light: mean smape frames 16..29; gain = lambda 0 minus lambda 1000 (paired by seed)")
@@ -155,11 +163,11 @@ def main():
         dis[name] = {"cold_recover_frame": rec, "steady": steady, "revealed": ages}
         print("  %-34s cold start within 10 %% from frame %2d (steady %.4f); revealed %s" %
               (name, rec, steady, ", ".join("age %d %s" % (k, fmt(v)) for k, v in ages.items())))
-    g = dis["geometric"]["revealed"]
     for name, v in dis.items():
-        if name != "geometric":
+        if not name.startswith("geometric"):
+            g = dis[base(name)]["revealed"]
             worst = max(mean([x - y for x, y in zip(v["revealed"][k], g[k])]) for k in g)
-            print("  %-34s revealed minus geometric, worst of ages 1, 2, 5, 15: %+.4f" % (name, worst))
+            print("  %-34s revealed minus %s, worst of ages 1, 2, 5, 15: %+.4f" % (name, base(name), worst))
     summary["disocclusion"] = dis
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)

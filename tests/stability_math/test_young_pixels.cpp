@@ -52,6 +52,7 @@ struct RefState
 struct Column
 {
     double sim = 0, sim_ref = 0, hyb = 0, hyb_ref = 0, sim_packed = 0, max_diff = 0, geo = 0;
+    double sim_corrected = 0;  // S^30 (double) after the small-sample correction of both mean lengths
     long hyb_not_geo = 0;
 };
 
@@ -89,6 +90,17 @@ Column run(int n, uint64_t seed)
         float w_packed = pdfsim_acceptance_with_lobes(ua, ub, pdfsim_comparison_lobe_unpack(pa, sim),
                                                       pdfsim_comparison_lobe_unpack(pb, sim), sim);
         double s_ref = stabref::method_acceptance(ra.mean, rb.mean);
+        // A candidate fix, "shrink young lobes": the mean resultant length of n samples
+        // overestimates the pdf's, E[|mean|^2] = rho^2 + (1 - rho^2) / n for independent samples,
+        // so rho^2 = (n |mean|^2 - 1) / (n - 1) (clamped at 0) is the unbiased estimate of the
+        // squared length; n = the samples in the plain mean (the cap makes it an EMA after 20).
+        auto corrected = [&](const RefState& r) {
+            const double len = std::sqrt(stabref::dot(r.mean, r.mean)), m = std::min(r.weight, kCap);
+            if (!(len > 0.0) || m < 2.0) return r.mean * 0.0;
+            const double rho2 = std::max((m * len * len - 1.0) / (m - 1.0), 0.0);
+            return r.mean * (std::sqrt(rho2) / len);
+        };
+        c.sim_corrected += stabref::method_acceptance(corrected(ra), corrected(rb));
         double cb = std::clamp((std::min(ra.count, rb.count) - 1.0) / kN0, 0.0, 1.0);
         double h_ref = (1.0 - cb) * 1.0 + cb * s_ref;  // g = 1: same plane, depths 0.4 % apart
         c.sim += w_sim;
@@ -100,7 +112,7 @@ Column run(int n, uint64_t seed)
         c.max_diff = std::max(c.max_diff, std::abs(double(w_sim) - s_ref));
         if (n == 1 && stabcode::bits(w_hyb) != stabcode::bits(g)) ++c.hyb_not_geo;
     }
-    for (double* v : {&c.sim, &c.sim_ref, &c.hyb, &c.hyb_ref, &c.sim_packed, &c.geo}) *v /= kTrials;
+    for (double* v : {&c.sim, &c.sim_ref, &c.hyb, &c.hyb_ref, &c.sim_packed, &c.geo, &c.sim_corrected}) *v /= kTrials;
     return c;
 }
 
@@ -111,14 +123,15 @@ TEST_CASE("young pixels: lobes from few samples reject neighbours that see the s
     const int ns[] = {1, 2, 4, 8, 20, 100};
     std::vector<Column> cols;
     STAB_PRINT("| samples n | similarity S^30 (code) | (double) | max abs diff per trial | similarity, 4-byte state | "
-               "hybrid (code) | hybrid (double) | geometric |\n|---|---|---|---|---|---|---|---|\n");
+               "hybrid (code) | hybrid (double) | geometric | similarity, small-sample corrected (double) |\n"
+               "|---|---|---|---|---|---|---|---|---|\n");
     uint64_t seed = 3001;
     for (int n : ns)
     {
         Column c = run(n, seed++);
         cols.push_back(c);
-        STAB_PRINT("| %d%s | %.4f | %.4f | %.1e | %.4f | %.4f | %.4f | %.3f |\n", n, n == 100 ? " (steady, count 21)" : "", c.sim,
-                   c.sim_ref, c.max_diff, c.sim_packed, c.hyb, c.hyb_ref, c.geo);
+        STAB_PRINT("| %d%s | %.4f | %.4f | %.1e | %.4f | %.4f | %.4f | %.3f | %.4f |\n", n, n == 100 ? " (steady, count 21)" : "",
+                   c.sim, c.sim_ref, c.max_diff, c.sim_packed, c.hyb, c.hyb_ref, c.geo, c.sim_corrected);
         INFO("n = " << n << ": similarity " << c.sim << " (double " << c.sim_ref << "), hybrid " << c.hyb << " (double "
                     << c.hyb_ref << ")");
         // The code computes what the method says, trial by trial.
@@ -138,4 +151,14 @@ TEST_CASE("young pixels: lobes from few samples reject neighbours that see the s
     // The fix: at n = 1 the hybrid is the geometric test, in every trial, bit for bit.
     CHECK(one.hyb_not_geo == 0);
     CHECK(one.hyb == 1.0);
+    // What the small-sample correction would buy (not built): for n = 2..20 it recovers less than a
+    // tenth of the gap to the steady state. The young lobes' sharpness is not what rejects: the
+    // smoothing (alpha = 100) caps it near the true lobe's, and the noise of the n-sample mean
+    // axis, scaled by beta = 30, is (docs/failure_modes.md s.3).
+    for (size_t i = 1; i + 1 < cols.size(); ++i)
+    {
+        INFO("n = " << ns[i] << ": corrected " << cols[i].sim_corrected << ", plain " << cols[i].sim_ref << ", steady " << steady.sim_ref);
+        CHECK(cols[i].sim_corrected >= cols[i].sim_ref - 0.01);
+        CHECK(cols[i].sim_corrected - cols[i].sim_ref < 0.1 * (steady.sim_ref - cols[i].sim_ref));
+    }
 }
