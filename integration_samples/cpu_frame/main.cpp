@@ -36,7 +36,7 @@ struct Options
     std::uint32_t seeds = 2;
     int quadrature = 48;
     // Overrides of the SDK defaults (negative: keep the default).
-    double beta = -1.0, alpha = -1.0, hybrid_scale = -1.0, radius = -1.0;
+    double beta = -1.0, alpha = -1.0, hybrid_scale = -1.0, radius = -1.0, history_cap = -1.0;
     int estimator = -1;        // PDFSIM_ESTIMATOR_SAMPLE_*
     int visibility_reuse = 1;  // 0: off
     pdfsim::pdfsim_uint bias_correction = pdfsim::PDFSIM_BIAS_CORRECTION_OFF;
@@ -64,6 +64,7 @@ void print_usage(std::FILE* f)
                  "  --beta X            similarity exponent (SDK default 30)\n"
                  "  --alpha X           vMF smoothing sharpness (SDK default 100; 0 = off)\n"
                  "  --hybrid-scale X    hybrid count scale N0 (SDK default 4)\n"
+                 "  --history-cap X     temporal M cap in units of the current M, 0..1e4 (SDK default 4; RTXDI's 20)\n"
                  "  --radius X          spatial radius in pixels (default size / 8)\n"
                  "  --estimator S       shared or independent (SDK default shared)\n"
                  "  --no-visibility-reuse  do not shadow-test the initial sample\n"
@@ -165,6 +166,7 @@ Options parse(int argc, char** argv)
         else if (a == "--beta") o.beta = parse_double(a, value(), 0.0, 1e4);
         else if (a == "--alpha") o.alpha = parse_double(a, value(), 0.0, 1e6);
         else if (a == "--hybrid-scale") o.hybrid_scale = parse_double(a, value(), 0.0, 1e4);
+        else if (a == "--history-cap") o.history_cap = parse_double(a, value(), 0.0, 1e4);
         else if (a == "--radius") o.radius = parse_double(a, value(), 1.0, 4096.0);
         else if (a == "--estimator")
         {
@@ -400,6 +402,7 @@ int main(int argc, char** argv)
     if (opt.beta >= 0.0) base.vmf_beta = float(opt.beta);
     if (opt.alpha >= 0.0) base.vmf_alpha = float(opt.alpha);
     if (opt.hybrid_scale >= 0.0) base.hybrid_count_scale = float(opt.hybrid_scale);
+    if (opt.history_cap >= 0.0) base.history_cap = float(opt.history_cap);
     if (opt.radius >= 0.0) base.spatial_radius = float(opt.radius);
     if (opt.estimator >= 0) base.estimator_sample = pdfsim::pdfsim_uint(opt.estimator);
     base.viewport_width = base.viewport_height = pdfsim::pdfsim_uint(opt.size);  // run_frames sets it per frame too

@@ -408,8 +408,8 @@ TEST_CASE("e2e: the 1/M normalization's bias is measured", "[e2e][bias]")
 
 // The talk's claim, measured: with visibility reuse and no final shadow ray (1 rpp), the PDF
 // similarity keeps contact shadows that the geometric test loses. 48x48, 1/M normalization (the
-// talk's setting), SDK defaults otherwise (beta 30, alpha 100, hybrid N0 20 on the lobe count,
-// shared estimator sample), 32 frames, errors averaged over frames 16..31 and 3 seeds.
+// talk's setting), SDK defaults otherwise (beta 30, alpha 100, hybrid N0 4 on the lobe count,
+// history cap 4, shared estimator sample), 32 frames, errors averaged over frames 16..31 and 3 seeds.
 // Asserted: in the contact-shadow pixels, MAE and SMAPE of SIMILARITY and HYBRID are below
 // GEOMETRIC's at 1 rpp. The 2 rpp numbers (darkening) are printed.
 TEST_CASE("e2e: contact shadows at 1 rpp - PDF similarity and hybrid have lower error than geometric", "[e2e][contact]")
@@ -479,8 +479,9 @@ TEST_CASE("e2e: contact shadows at 1 rpp - PDF similarity and hybrid have lower 
 //     shadowed 0.009; the same for HYBRID (its counts reach 21 frames, so c = 1);
 //  2. the whole-image MAE at 1 rpp is no worse than geometric's within noise: the per-seed paired
 //     difference d = MAE(heuristic) - MAE(geometric) has mean <= 3 standard errors of d (over the
-//     seeds) + 2 % of geometric's MAE. Measured: similarity 0.0428, hybrid 0.0446, geometric 0.0512
-//     (paired differences -0.0084 and -0.0066, se 0.0015 and 0.0009). This catches "accept every
+//     seeds) + 2 % of geometric's MAE. Measured: similarity 0.0430, hybrid 0.0431, geometric 0.0487
+//     (paired differences -0.0057 and -0.0057, se 0.0003; with the earlier defaults N0 = 20 and
+//     history cap 20: 0.0428, 0.0446, 0.0512). This catches "accept every
 //     neighbour" (0.0601 when tried), not "reject every neighbour" (0.0408 when tried: at 1 rpp with
 //     1/M and visibility reuse the light that spatial reuse leaks costs this scene more than its
 //     noise reduction gains), which only the acceptance by region above tells apart.
