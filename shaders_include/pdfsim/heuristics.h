@@ -151,7 +151,8 @@ PDFSIM_FUNC pdfsim_float pdfsim_comparison_acceptance(PdfsimVmf a, PdfsimVmf b, 
     return w;
 }
 
-// Blend factor of the hybrid: c = clamp((min(n_a, n_b) - 1) / N0, 0, 1) [talk; N0 = 20 2nd-hand].
+// Blend factor of the hybrid: c = clamp((min(n_a, n_b) - 1) / N0, 0, 1) [talk; N0 = 20 2nd-hand; the default
+// N0 = 4 is measured here, docs/results.md].
 // n is an accumulated count (frames or M); c = 0 at n = 1, so a fresh pixel uses the previous
 // heuristic only. N0 <= 0 or NaN gives c = 1 once both counts exceed 1.
 PDFSIM_FUNC pdfsim_float pdfsim_hybrid_factor(pdfsim_float n_a, pdfsim_float n_b, pdfsim_float count_scale)

@@ -3,7 +3,8 @@
 //  - 1 ray per pixel (visibility reuse, no final ray): geometric reuse takes neighbours' samples
 //    that are occluded here into the contact shadows; the hybrid's error there (mean absolute,
 //    relative to the reference) is lower on each of 3 seeds, and on their mean by more than 3
-//    standard errors of the per-seed difference (measured: 0.25 vs 0.18, difference 0.073 +- 0.002);
+//    standard errors of the per-seed difference (measured with the defaults N0 = 4 and history cap 4:
+//    0.209 vs 0.066, difference 0.143 +- 0.003; with N0 = 20 and cap 20 it was 0.25 vs 0.18);
 // (The 2-rays-per-pixel darkening under 1/M is not asserted here: at this size and 16 frames the
 // per-seed noise of the shadow-pixel mean, about 5 %, hides it; tests/end_to_end asserts it on the
 // CPU frame.)
