@@ -10,11 +10,12 @@
 //    weighted over frames 16..27. The issue: "no pdfsim mode worse than geometric", read as the
 //    mean over the seeds of (mode - geometric) <= 2 standard errors of that mean, each mode
 //    against geometric with the same history cap (a shorter cap helps geometric here too). It
-//    does NOT hold for any pdfsim mode (measured: the default +0.023, with the visibility-change
-//    reduction +0.009, the previous default +0.014, the others +0.05..+0.09): reported as a
-//    KNOWN FAILURE (CHECK_NOFAIL); asserted instead, weaker, at the issue's disocclusion margin:
-//    the default with the visibility-change reduction, and the previous default, are at most
-//    0.02 SMAPE worse than geometric.
+//    holds only for the default with the visibility-change reduction (measured +0.0039 +- 0.0027;
+//    one extra ray per lit pixel, so not the default); the default +0.023, the similarity alone
+//    +0.024, the previous default +0.014, the talk's +0.048: reported as KNOWN FAILURES
+//    (CHECK_NOFAIL). Asserted, at the issue's disocclusion margin: the default with the
+//    visibility-change reduction, and the previous default, are at most 0.02 SMAPE worse than
+//    geometric.
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
@@ -25,9 +26,9 @@
 //  - camera over glossy surfaces (scenes/glossy_pan.json, the camera pans in frames 28..43): the
 //    lag = glossy-pixel SMAPE during the pan (frames 32..43) minus before it (frames 20..27),
 //    measured; bounded: during the pan the hybrid's glossy SMAPE is at most geometric's + 0.02.
-//    Its lag itself is larger than geometric's (it has more to lose; measured with the previous
-//    defaults 0.106 against 0.055, the talk's 0.135): reported, "lag <= geometric's lag + 0.02"
-//    is a KNOWN FAILURE (CHECK_NOFAIL).
+//    Its lag itself is larger than geometric's (it has more to lose; measured: the default 0.066
+//    against 0.029, the talk's 0.135): reported, "lag <= geometric's lag + 0.02" is a KNOWN
+//    FAILURE (CHECK_NOFAIL).
 #include "stability_support.hpp"
 
 #include <catch2/catch.hpp>
