@@ -87,8 +87,10 @@ struct PdfsimParams
     pdfsim_float moving_light_lambda;  // lambda in exp(lambda (dot - 1)); 1000 [2nd-hand]; 0 turns it off
     pdfsim_float history_cap;       // temporal M cap, in units of the current M; 4 [measured here: with visibility
                                     // reuse a light sample that leaked into a pixel stays for about this many frames;
-                                    // 4 instead of RTXDI's 20 lowers SMAPE 15-30 % on every sample scene and every
-                                    // heuristic, docs/results.md "Shorter histories"; RTXDI's 20 is the comparison mode]
+                                    // 4 instead of RTXDI's 20 lowers SMAPE 12-33 % on the moving sample scenes and 14 %
+                                    // for geometric on the static one (where the similarity alone is level) and settles
+                                    // a cold start sooner, docs/results.md "Shorter histories"; RTXDI's 20 is the
+                                    // comparison mode]
     pdfsim_uint initial_candidates; // RIS candidates per pixel, 1..PDFSIM_MAX_INITIAL_CANDIDATES; 32 [chosen here;
                                     // Bitterli 2020 used 32]
     pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4 [the talk's 5 rpp

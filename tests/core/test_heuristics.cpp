@@ -213,7 +213,7 @@ TEST_CASE("core.heuristics: identical pixels are accepted by every heuristic", "
 
 TEST_CASE("core.heuristics: hybrid blend by accumulated count", "[core][heuristics]")
 {
-    // c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), N0 = 20 (docs/math.md s.8):
+    // c = clamp((min(n_a, n_b) - 1) / N0, 0, 1), here with the talk's N0 = 20 (the default is 4, docs/math.md s.8):
     // n = 1 -> c = 0 (previous heuristic only), n >= 21 -> c = 1 (similarity only), n = 11 -> 1/2.
     CHECK(pdfsim_hybrid_factor(1.0f, 1.0f, 20.0f) == 0.0f);
     CHECK(pdfsim_hybrid_factor(1.0f, 30.0f, 20.0f) == 0.0f);

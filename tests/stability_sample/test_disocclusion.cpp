@@ -16,10 +16,10 @@
 // Asserted (issue 7):
 //  - cold start (frames 0..31): the per-frame SMAPE, mean over the seeds, is within 10 % of its
 //    steady value (mean of frames 24..31) by frame 7 (8 frames): asserted for the default
-//    (measured: frame 7). N0 = 20 with a history cap of 20 needs 22 frames (the blend reaches the
-//    similarity at lobe count 21, and what the geometric test let into the temporal history stays
-//    there for about the history cap, 20 frames): the talk's and the previous default, reported
-//    (CHECK_NOFAIL);
+//    (measured: frame 7). N0 = 20 with a history cap of 20 needs 22 frames for the previous
+//    default (the blend reaches the similarity at lobe count 21, and what the geometric test let
+//    into the temporal history stays there for about the history cap, 20 frames) and 20 for the
+//    talk's M-driven version: reported (CHECK_NOFAIL);
 //  - disocclusion: at every age 1..15 the revealed pixels' SMAPE of each hybrid variant is at
 //    most geometric's + 0.02, geometric run with the variant's history cap (the issue's 2 % SMAPE; the seed-to-seed standard error of the
 //    difference is printed: below 0.007 at every age);
