@@ -17,34 +17,12 @@ writes OUT_DIR/grid.json. About 10 s per row on 2 cores.
 import argparse
 import json
 import os
-import subprocess
-import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENES = os.path.join(HERE, "..", "tests", "stability_sample", "scenes")
+from traced_runs import STABILITY_SCENES, masked_mean, run as traced_run
 
 
 def run(exe, out, scene, args, frames, seed, size, warmup, trace):
-    d = os.path.join(out, "_".join([os.path.basename(scene).replace(".json", ""), "seed%d" % seed] + [a.strip("-") for a in args]))
-    rec = os.path.join(d, "record.json")
-    if not os.path.exists(rec):
-        cmd = [exe, "--scene", scene, "--width", str(size[0]), "--height", str(size[1]), "--frames", str(frames),
-               "--warmup", str(warmup), "--seed", str(seed)] + args
-        cmd += ["--trace-reference", str(trace), "--reference-cache", os.path.join(out, "reference_cache"), "--out", d]
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if p.returncode != 0:
-            sys.exit("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stdout[-2000:]))
-    with open(rec) as f:
-        return json.load(f)
-
-
-def masked_mean(r, field, pixels, first, last):
-    s = n = 0.0
-    for f in r["trace"]["frames"]:
-        if first <= f["frame"] <= last and f[pixels] > 0:
-            s += f[field] * f[pixels]
-            n += f[pixels]
-    return s / n if n > 0 else -1.0
+    return traced_run(exe, out, scene, args, frames, seed, size=size, warmup=warmup, trace=trace)
 
 
 def main():
@@ -55,7 +33,6 @@ def main():
     ap.add_argument("--n0", default="2,4,8,20")
     a = ap.parse_args()
     os.environ.setdefault("VK_DRIVER_FILES", "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
-    os.makedirs(os.path.join(a.out, "reference_cache"), exist_ok=True)
     small, seeds = (96, 64), (1, 2)
     rows = []
     print("%-4s %-9s %-4s | %-5s %-7s | %-7s %-8s | %-7s %-7s %-7s" %
@@ -66,9 +43,9 @@ def main():
             args = ["--method", method, "--history-cap", cap] + (["--n0", n0] if n0 else [])
             curves, occ = [], []
             for s in seeds:
-                r = run(a.exe, a.out, os.path.join(SCENES, "disocclusion.json"), args, 32, s, small, 0, 256)
+                r = run(a.exe, a.out, os.path.join(STABILITY_SCENES, "disocclusion.json"), args, 32, s, small, 0, 256)
                 curves.append([f["smape"] for f in r["trace"]["frames"]])
-                r = run(a.exe, a.out, os.path.join(SCENES, "occluder_slide.json"), args, 28, s, small, 0, 256)
+                r = run(a.exe, a.out, os.path.join(STABILITY_SCENES, "occluder_slide.json"), args, 28, s, small, 0, 256)
                 occ.append(masked_mean(r, "smape_changed", "changed_pixels", 16, 27))
             curve = [sum(c[f] for c in curves) / len(curves) for f in range(32)]
             steady = sum(curve[24:32]) / 8

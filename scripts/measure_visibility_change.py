@@ -18,42 +18,13 @@ Usage: scripts/measure_visibility_change.py SAMPLE_EXE OUT_DIR [--factors 1,0] [
 import argparse
 import json
 import os
-import subprocess
-import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENES = os.path.join(HERE, "..", "tests", "stability_sample", "scenes")
-SIZE = ["--width", "96", "--height", "64"]
-REFERENCE_SAMPLES = "256"  # tests/stability_sample/stability_support.hpp kReferenceSamples
+from traced_runs import STABILITY_SCENES, frame_mean, masked_mean
+from traced_runs import run as traced_run
 
 
 def run(exe, out, scene, args, frames, seed, cache):
-    name = "_".join([scene.replace(".json", ""), "seed%d" % seed] + [a.strip("-").replace(" ", "") for a in args])
-    d = os.path.join(out, name)
-    rec = os.path.join(d, "record.json")
-    if not os.path.exists(rec):
-        cmd = [exe, "--scene", os.path.join(SCENES, scene)] + SIZE + ["--frames", str(frames), "--warmup", "0", "--seed", str(seed)]
-        cmd += args + ["--trace-reference", REFERENCE_SAMPLES, "--reference-cache", cache, "--out", d]
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if p.returncode != 0:
-            sys.exit("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stdout[-2000:]))
-    with open(rec) as f:
-        r = json.load(f)
-    return r
-
-
-def masked_mean(r, field, pixels, first, last):
-    s = n = 0.0
-    for f in r["trace"]["frames"]:
-        if first <= f["frame"] <= last and f[pixels] > 0:
-            s += f[field] * f[pixels]
-            n += f[pixels]
-    return s / n if n > 0 else -1.0
-
-
-def frame_mean(r, field, first, last):
-    v = [f[field] for f in r["trace"]["frames"] if first <= f["frame"] <= last]
-    return sum(v) / len(v)
+    return traced_run(exe, out, os.path.join(STABILITY_SCENES, scene), args, frames, seed, cache=cache)
 
 
 def mean(v):
