@@ -34,7 +34,8 @@ struct PdfsimLobeState
 {
     pdfsim_float3 mean;    // mean direction of the visible samples, |mean| <= 1; 0 = no visible sample yet
     pdfsim_float weight;   // their (unit) weight sum: visible samples behind `mean` (capped history), >= 0
-    pdfsim_float count;    // frames accumulated since the last reset (capped), >= 0
+    pdfsim_float count;    // frames accumulated since the last reset or the first visible sample after a dark
+                           // history (capped), >= 0; see pdfsim_lobe_state_update
 };
 
 // The state of a pixel with no history (after a disocclusion): uniform lobe, count 0.
@@ -81,7 +82,10 @@ PDFSIM_FUNC void pdfsim_lobe_state_cap(PDFSIM_INOUT(PdfsimLobeState) s, pdfsim_f
 // Only the sign of `weight` is used: a visible sample has weight 1 (unit weights, see the file
 // comment). Before adding, a history longer than `cap` frames is shortened to `cap` (its weight
 // sum scaled by the same factor, so it keeps its per-frame weight); then, with w = 1 or 0,
-//     mean' = (weight_h mean + w dir) / (weight_h + w),  weight' = weight_h + w,  count' = count + 1.
+//     mean' = (weight_h mean + w dir) / (weight_h + w),  weight' = weight_h + w,  count' = count + 1,
+// except that a visible sample arriving at a state with weight_h = 0 (no visible sample in its
+// history) restarts the count: count' = 1. So count is the frames since the reset or since the
+// lobe's first visible sample, whichever is later; a pixel that stays dark keeps counting.
 // cap is clamped into [1, PDFSIM_LOBE_MAX_COUNT - 1]. Works on CPU or GPU.
 PDFSIM_FUNC void pdfsim_lobe_state_update(PDFSIM_INOUT(PdfsimLobeState) s, pdfsim_float3 dir, pdfsim_float weight,
                                          pdfsim_float cap)
@@ -93,6 +97,12 @@ PDFSIM_FUNC void pdfsim_lobe_state_update(PDFSIM_INOUT(PdfsimLobeState) s, pdfsi
     if (!(len > 0.0f)) w = 0.0f;
     if (w > 0.0f)
     {
+        // The first visible sample of a lobe that has seen none (weight 0: uniform, "no light
+        // here") starts the lobe's shape: its history restarts, so the hybrid's count-driven blend
+        // treats the new one-sample lobe as young instead of trusting it with the dark frames'
+        // count. This is where a pixel an occluder uncovers shows its change without a ray
+        // (docs/math.md s.7, "Visibility changes").
+        if (!(s.weight > 0.0f)) s.count = 0.0f;
         pdfsim_float3 d = pdfsim_safe_normalize(dir, pdfsim_float3(0.0f, 0.0f, 1.0f));
         // t = w / (weight_h + w) without overflow (both are below 2^32).
         pdfsim_float t = w / (s.weight + w);

@@ -32,7 +32,8 @@ bool same_bits(glm::vec3 a, glm::vec3 b) { return std::memcmp(&a, &b, sizeof(a))
 
 // The estimator's contract (direction_estimator.h, pdfsim_lobe_state_update) in double:
 // shorten a history longer than cap to cap (weight scaled alike), then the average with unit
-// weights (a visible sample, w > 0, has weight 1).
+// weights (a visible sample, w > 0, has weight 1); the first visible sample of a history with no
+// visible sample (weight 0) restarts the count.
 struct RefState
 {
     D3 mean{0, 0, 0};
@@ -47,6 +48,7 @@ struct RefState
         }
         if (w > 0.0)
         {
+            if (weight == 0.0) count = 0.0;
             w = 1.0;
             mean = (mean * weight + coretest::normalized(dir) * w) * (1.0 / (weight + w));
             weight += w;
@@ -139,6 +141,56 @@ TEST_CASE("core.estimator: unit weights: only visibility counts, not the weight'
         if (s.weight != float(visible)) FAIL("weight " << s.weight << " visible " << visible);
     }
     CHECK(worst < 5e-6);
+}
+
+TEST_CASE("core.estimator: a dark history restarts its count at the first visible sample", "[core][estimator]")
+{
+    // Contract (pdfsim_lobe_state_update): count = frames since the reset or since the lobe's
+    // first visible sample after a history without one, whichever is later; a pixel that stays
+    // dark keeps counting (it is confident there is no light). Independent of RefState: the
+    // expected count is computed from the visibility pattern alone, as the frames since the
+    // first visible frame (or since frame 0 while none), capped at cap + 1 by the moving window.
+    coretest::Rng rng(0xda4cu);
+    const float cap = 20.0f;
+    for (int p = 0; p < 500; ++p)
+    {
+        PdfsimLobeState s = pdfsim_lobe_state_reset();
+        const int dark = int(rng.uniform() * 40.0);  // dark frames before the first visible one
+        int first_visible = -1;
+        for (int i = 0; i < 60; ++i)
+        {
+            const bool visible = i >= dark && rng.uniform() < 0.6;
+            if (visible && first_visible < 0) first_visible = i;
+            pdfsim_lobe_state_update(s, glm::vec3(0.1f, 0.2f, 0.9f), visible ? 1.0f : 0.0f, cap);
+            const double since = first_visible < 0 ? double(i + 1) : double(i - first_visible + 1);
+            const double want = std::min(since, double(cap) + 1.0);
+            if (std::fabs(double(s.count) - want) > 1e-4 * want)
+                FAIL("pattern " << p << " frame " << i << ": count " << s.count << ", expected " << want << " (first visible "
+                                << first_visible << ")");
+            CHECK((s.weight > 0.0f) == (first_visible >= 0));
+        }
+    }
+    // A reduction to nothing (moving light, visibility change at factor 0) empties the weight:
+    // the next visible sample starts a new lobe with count 1; an occluded one keeps counting.
+    PdfsimLobeState s = pdfsim_lobe_state_reset();
+    for (int i = 0; i < 10; ++i) pdfsim_lobe_state_update(s, glm::vec3(0.0f, 0.0f, 1.0f), 1.0f, cap);
+    pdfsim_lobe_state_reduce(s, 0.0f);
+    PdfsimLobeState dark_after = s;
+    pdfsim_lobe_state_update(dark_after, glm::vec3(1.0f, 0.0f, 0.0f), 0.0f, cap);
+    CHECK(dark_after.count == 1.0f);
+    CHECK(dark_after.weight == 0.0f);
+    pdfsim_lobe_state_update(dark_after, glm::vec3(1.0f, 0.0f, 0.0f), 0.0f, cap);
+    CHECK(dark_after.count == 2.0f);
+    pdfsim_lobe_state_update(dark_after, glm::vec3(1.0f, 0.0f, 0.0f), 1.0f, cap);
+    CHECK(dark_after.count == 1.0f);
+    CHECK(dark_after.weight == 1.0f);
+    CHECK(dark_after.mean.x == 1.0f);
+    // A partial reduction keeps the weight above 0: no restart (10 frames halved, plus one).
+    PdfsimLobeState half = pdfsim_lobe_state_reset();
+    for (int i = 0; i < 10; ++i) pdfsim_lobe_state_update(half, glm::vec3(0.0f, 0.0f, 1.0f), 1.0f, cap);
+    pdfsim_lobe_state_reduce(half, 0.5f);
+    pdfsim_lobe_state_update(half, glm::vec3(1.0f, 0.0f, 0.0f), 1.0f, cap);
+    CHECK(half.count == 6.0f);
 }
 
 TEST_CASE("core.estimator: with cap 20 it is the documented moving average", "[core][estimator]")
