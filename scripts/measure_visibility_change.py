@@ -76,16 +76,20 @@ def main():
 
     print("== moving occluder: smape_changed, frames 16..27 (mean +- s.e. over seeds %s); minus geometric" % seeds)
     occ = {}
+    rays = {}
     for name, args in variants():
-        occ[name] = [masked_mean(run(a.exe, a.out, "occluder_slide.json", args, 28, s, cache), "smape_changed", "changed_pixels", 16, 27)
-                     for s in seeds]
+        runs = [run(a.exe, a.out, "occluder_slide.json", args, 28, s, cache) for s in seeds]
+        occ[name] = [masked_mean(r, "smape_changed", "changed_pixels", 16, 27) for r in runs]
+        rays[name] = [r["rpp_traced"] for r in runs]
     def base(name):  # the geometric run with the same history cap
         return "geometric h20" if "h20" in name else "geometric"
 
     for name, v in occ.items():
         d = [x - g for x, g in zip(v, occ[base(name)])]
-        print("  %-34s %s   minus %s %s%s" % (name, fmt(v), base(name), fmt(d), "" if mean(d) <= 2 * se(d) else "  (worse)"))
+        print("  %-34s %s   minus %s %s%s   rays per pixel %.3f" % (name, fmt(v), base(name), fmt(d),
+                                                                  "" if mean(d) <= 2 * se(d) else "  (worse)", mean(rays[name])))
     summary["occluder_smape_changed"] = occ
+    summary["occluder_rays_per_pixel"] = rays
 
     print("== moving light: mean smape frames 16..29; gain = lambda 0 minus lambda 1000 (paired by seed)")
     ml = {}
@@ -101,15 +105,16 @@ def main():
     print("== glossy pan: glossy smape during the pan (32..43), lag (pan - 20..27)")
     gp = {}
     for name, args in variants(False):
-        pan, lag = [], []
+        pan, lag, gr = [], [], []
         for s in seeds:
             r = run(a.exe, a.out, "glossy_pan.json", args, 44, s, cache)
+            gr.append(r["rpp_traced"])
             still = masked_mean(r, "smape_glossy", "glossy_pixels", 20, 27)
             moving = masked_mean(r, "smape_glossy", "glossy_pixels", 32, 43)
             pan.append(moving)
             lag.append(moving - still)
-        gp[name] = {"pan": pan, "lag": lag}
-        print("  %-34s pan %s, lag %s" % (name, fmt(pan), fmt(lag)))
+        gp[name] = {"pan": pan, "lag": lag, "rays_per_pixel": gr}
+        print("  %-34s pan %s, lag %s, rays per pixel %.3f" % (name, fmt(pan), fmt(lag), mean(gr)))
     summary["glossy_pan"] = gp
 
     print("== disocclusion: cold start (first frame within 10 % of steady 24..31), revealed smape at ages 1, 2, 5, 15")

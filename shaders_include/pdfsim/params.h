@@ -117,14 +117,16 @@ struct PdfsimParams
                                     // d_expected = linear depth + motion.z (pdfsim_bridge_motion_vector); <= 0 turns
                                     // the depth test off (pdfsim_accept_geometric); 0.1 [RTXDI temporal default]
     pdfsim_float visibility_change_factor;  // in [0, 1]; default 1 (off: the talk's behaviour, no extra ray). With
-                                    // visibility reuse on, when the merged history's light sample was visible for the
-                                    // previous frame (its W > 0) but is occluded now at the current surface, the
-                                    // pixel's visibility changed: the lobe history (count and weight sum) is scaled by
-                                    // it before this frame's update, so the hybrid's blend falls back to the geometric
-                                    // test; 0 restarts the count (1 after the update, c = 0). One shadow ray per pixel
-                                    // whose history has such a sample, none extra when bias correction already traced
-                                    // it [design model; measured on the sample, docs/results.md "Stability where the
-                                    // methods fail"]
+                                    // visibility reuse on, where the pixel's lobe has seen light but this frame's
+                                    // estimator sample was occluded, the merged history's light sample (visible for
+                                    // the previous frame: W > 0) is shadow-tested at the current surface; occluded
+                                    // there, the pixel's visibility changed: the lobe history (count and weight sum)
+                                    // is scaled by it before this frame's update, so the hybrid's blend falls back to
+                                    // the geometric test; 0 restarts the lobe (uniform, count 1 after the update,
+                                    // c = 0). At most one shadow ray per pixel (0.02 to 0.08 per pixel measured on the
+                                    // sample's scenes), none extra when bias correction already traced it [design
+                                    // model; measured on the sample, docs/math.md s.7, docs/results.md "Stability
+                                    // where the methods fail"]
     pdfsim_uint reserved3;          // keep the size 128 bytes (Vulkan's push-constant minimum); write 0
 };
 

@@ -167,8 +167,9 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 //    light pose;
 //  - with bias correction (pdfsim_bias_correction_active) the weights see the conservative
 //    visibility of the samples they evaluate, at most 2 rays, counted in shadow_rays;
-//  - visibility change (p.visibility_change_factor < 1 with visibility reuse): a history sample
-//    with W > 0 that is occluded now at the current surface scales the lobe history by the factor
+//  - visibility change (p.visibility_change_factor < 1 with visibility reuse): where the lobe has
+//    seen light but this frame's estimator sample was occluded, the history's sample (W > 0) is
+//    shadow-tested at the current surface; occluded, it scales the lobe history by the factor
 //    (pdfsim_lobe_state_reduce, after the cap and the moving-light reduction); one ray, counted in
 //    shadow_rays, shared with the bias correction's when that one already tests the same sample;
 //  - the lobe state advances with this frame's estimator sample (pdfsim_lobe_state_update).
@@ -258,8 +259,15 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     // light this surface (th_c > 0), so whether it is occluded here now tells whether the pixel's
     // visibility changed. The ray is the same one the bias correction below traces when it keeps
     // the history's sample, so it is traced once and shared.
+    // Two gates trace the ray only where this frame's own evidence contradicts the lobe: the lobe
+    // has seen light (weight > 0; a uniform lobe says "no light here" and restarts by itself at
+    // its first visible sample, pdfsim_lobe_state_update) and this frame's estimator sample, traced
+    // at this pixel by the initial pass, was occluded. A pixel that keeps seeing light needs no
+    // test. Measured on the sample's moving occluder (docs/math.md s.7): the gates take the test
+    // from 0.94 to 0.02 extra rays per pixel and keep most of its gain.
     pdfsim_float vis_factor = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f);
-    pdfsim_bool vis_test = vis_factor < 1.0f && p.visibility_reuse != 0u && h_has && h.W > 0.0f && th_c > 0.0f;
+    pdfsim_bool vis_test = vis_factor < 1.0f && p.visibility_reuse != 0u && h_has && h.W > 0.0f && th_c > 0.0f &&
+                           !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f) && res.lobe.weight > 0.0f;
     pdfsim_bool history_visible = true;
     pdfsim_bool history_traced = false;
     // Bias correction: the output holds a sample visible here (the history's may not be).

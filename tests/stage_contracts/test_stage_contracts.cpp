@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <vector>
 
 namespace stage_bridge {
@@ -415,6 +416,7 @@ TEST_CASE("stage contracts: the temporal merge reduces the history lobe by the l
 // bias correction RAY_TRACED the history's sample is the one kept (the current reservoir is empty),
 // so the correction's ray is the test: no ray beyond what factor 1 traces. Mutations caught (see the
 // report): the test dropped (count 11), the ray not counted, the factor applied after the update.
+// Then the two gates (a visible estimator sample, a dark lobe: no ray, no reduction).
 // ---------------------------------------------------------------------------------------------
 TEST_CASE("stage contracts: the temporal merge shortens the lobe where the history's sample became occluded", "[stages][cpu]")
 {
@@ -467,6 +469,47 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
             CHECK(r.shadow_rays == c.expect_rays);
             CHECK(state().conservative_rays == int(c.expect_rays));
         }
+    // The gates: the test runs only where the lobe has seen light (weight > 0) and this frame's
+    // estimator sample was occluded (weight 0, or a bad weight, which sanitizes to 0). Otherwise
+    // no ray and no reduction, even with the history's sample occluded now: a visible estimator
+    // sample gives count 11 and weight 9; a dark lobe (weight 0) count 11 and weight 0. Mutations
+    // caught: either gate dropped (a ray, count 1).
+    struct Gate
+    {
+        const char* name;
+        float estimator_weight;
+        bool dark_lobe;
+        pdfsim_uint expect_rays;
+        double expect_count, expect_weight;
+    };
+    const Gate gates[] = {
+        {"estimator sample visible", 1.0f, false, 0u, 11.0, 9.0},
+        {"dark lobe (weight 0)", 0.0f, true, 0u, 11.0, 0.0},
+        {"estimator weight NaN (occluded)", std::numeric_limits<float>::quiet_NaN(), false, 1u, 1.0, 0.0},
+    };
+    for (const Gate& g : gates)
+    {
+        state().visible = false;
+        state().conservative_rays = 0;
+        PdfsimParams p = base_params();
+        p.moving_light_lambda = 0.0f;
+        p.visibility_change_factor = 0.0f;
+        p.visibility_reuse = 1u;
+        MergeFixture fx = merge_fixture(1.0f);
+        fx.input.estimator_weight = g.estimator_weight;
+        if (g.dark_lobe)
+        {
+            fx.history.lobe.mean = glm::vec3(0.0f);
+            fx.history.lobe.weight = 0.0f;
+        }
+        const PdfsimTemporalResult r = pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input,
+                                                             pdfsim_uint2(4u, 4u), p);
+        INFO(g.name << ": count " << r.lobe.count << ", weight " << r.lobe.weight << ", rays " << r.shadow_rays);
+        CHECK(r.shadow_rays == g.expect_rays);
+        CHECK(state().conservative_rays == int(g.expect_rays));
+        CHECK(std::fabs(double(r.lobe.count) - g.expect_count) <= 1e-6 * g.expect_count);
+        CHECK(std::fabs(double(r.lobe.weight) - g.expect_weight) <= 1e-6 * std::max(1.0, g.expect_weight));
+    }
     reset_state();
 }
 
