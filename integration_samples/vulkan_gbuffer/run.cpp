@@ -352,9 +352,10 @@ int run(const Options& o) {
         written.push_back("acceptance");
         save("rejected", rejected, o.neighbors > 0 ? 1.0f / float(o.neighbors) : 1.0f);
         save("m", m, 1.0f / 20.0f);
-        ImageRGBA age = channel_image(dbg, w, h, 2, 0);
-        non_finite += count_non_finite(age);
+        ImageRGBA age = channel_image(dbg, w, h, 2, 0), lobe_count = channel_image(dbg, w, h, 2, 1);
+        non_finite += count_non_finite(age) + count_non_finite(lobe_count);
         save("age", age, 1.0f / 8.0f);
+        save("lobe_count", lobe_count, 1.0f / 8.0f);
     }
     double signed_error_scale = -1.0;
     if (trace) {

@@ -168,21 +168,26 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
     CHECK(rb["trace"]["reference_cache_hits"] == 0);
     CHECK(read_image(a, "reference").rgba == read_image(b, "reference").rgba);
     CHECK(read_image(a, "beauty").rgba != read_image(b, "beauty").rgba);  // the seed and knobs did change the frame
-    // Age (debug plane 2) counts frames of history: with the moving-light reduction off
-    // (--moving-light-lambda 0) a pixel never disoccluded has age 5 after 5 frames, the box's
-    // disocclusions less, and no surface pixel is below 1 or above 5.
-    {
-        vgb::ImageRGBA age = read_image(b, "age"), pos = read_image(b, "position");
-        size_t surface = 0, full = 0, out_of_range = 0;
+    // Age (debug plane 2) counts frames of history: a pixel never disoccluded has age 5 after 5
+    // frames, the box's disocclusions less, and no surface pixel is below 1 or above 5, in both
+    // runs (run a keeps the moving-light reduction, which shortens the lobe count but not the
+    // age). The lobe count (lobe_count.exr) is never above the age: it starts with the history and
+    // restarts at a lobe's first visible sample.
+    for (const std::string& dir : {a, b}) {
+        vgb::ImageRGBA age = read_image(dir, "age"), count = read_image(dir, "lobe_count"), pos = read_image(dir, "position");
+        size_t surface = 0, full = 0, out_of_range = 0, count_above = 0;
         for (size_t i = 0; i < size_t(age.width) * age.height; ++i) {
             if (!(pos.rgba[i * 4 + 3] > 0.0f)) continue;
             ++surface;
             full += age.rgba[i * 4] == 5.0f;
             out_of_range += age.rgba[i * 4] < 1.0f || age.rgba[i * 4] > 5.0f;
+            count_above += count.rgba[i * 4] > age.rgba[i * 4];
         }
-        INFO("surface " << surface << ", age 5: " << full << ", outside 1..5: " << out_of_range);
+        INFO(dir << ": surface " << surface << ", age 5: " << full << ", outside 1..5: " << out_of_range
+                 << ", lobe count above the age: " << count_above);
         CHECK(out_of_range == 0);
         CHECK(full * 2 > surface);
+        CHECK(count_above == 0);
     }
     // Under validation the trace's extra dispatches, copies and read-backs add no message.
     CHECK(rb["validation"] == true);

@@ -46,10 +46,15 @@
 //   plane 0: lobe axis xyz (unit, 0 when empty), w: vMF sharpness
 //   plane 1: x: mean acceptance weight of the visited spatial neighbours (-1: none visited),
 //            y: rejected-neighbour count (visited minus used), z: final reservoir M, w: shadow rays traced
-//   plane 2: x: age = the stored lobe state's frame count after the temporal pass (whole frames:
-//            1 = history began this frame, i.e. disoccluded or first frame; 0 = sky; saturates at
-//            estimator_cap + 1 and the moving-light reduction shortens it); y, z, w: 0
-#define VGB_DEBUG_PLANES 3
+//   plane 2: x: age = frames since the pixel's history began (1 = this frame: first frame,
+//            disocclusion or rejected reprojection; 0 = sky), counted by the sample itself
+//            (planes 3, 4) because the lobe count is not an age: it restarts at a lobe's first
+//            visible sample and the moving-light and visibility-change reductions shorten it;
+//            y: the stored lobe state's count after the temporal pass (whole frames); z, w: 0
+//   planes 3, 4: x: the age, written by the temporal pass into plane 3 + (frame_index & 1) and
+//            read from the other one at the reprojected previous pixel (two planes, so no
+//            invocation reads what another one writes in the same pass); y, z, w: 0
+#define VGB_DEBUG_PLANES 5
 
 // Largest reference batch per dispatch (the host splits the samples into batches of at most
 // this, run.cpp): bounds the shader loop and keeps one dispatch well under a second on lavapipe

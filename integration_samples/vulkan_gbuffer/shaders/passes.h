@@ -51,11 +51,14 @@ void vgb_pass_initial(pdfsim_uint2 pixel)
 void vgb_pass_temporal(pdfsim_uint2 pixel)
 {
     pdfsim_uint i = vgb_pixel_index(pixel);
+    pdfsim_uint n = vgb_pixel_count();
+    pdfsim_uint parity = g_frame[0].params.frame_index & 1u;
     PdfsimBridgeSurface s;
     if (!pdfsim_bridge_load_surface(pdfsim_int2(pixel), false, s))
     {
         g_temporal[i] = pdfsim_reservoir_pack(pdfsim_reservoir_empty());
         g_lobes[i] = vgb_lobe_pack(pdfsim_lobe_state_reset());
+        g_debug[(3u + parity) * n + i] = pdfsim_float4(0.0f, 0.0f, 0.0f, 0.0f);
         return;
     }
     PdfsimTemporalInput h;
@@ -68,6 +71,13 @@ void vgb_pass_temporal(pdfsim_uint2 pixel)
     g_temporal[i] = pdfsim_reservoir_pack(r.reservoir);
     g_lobes[i] = vgb_lobe_pack(r.lobe);
     vgb_add_rays(i, g_vgb_rays);
+    // The pixel's age (debug planes 2..4): 1 where no history was merged, else the previous
+    // pixel's plus one (saturating far above the trace's 16 bins).
+    pdfsim_float age = 1.0f;
+    if (!r.disoccluded && r.previous_pixel.x >= 0 && r.previous_pixel.y >= 0 && pdfsim_uint(r.previous_pixel.x) < vgb_width() &&
+        pdfsim_uint(r.previous_pixel.y) < vgb_height())
+        age = min(g_debug[(4u - parity) * n + vgb_pixel_index(pdfsim_uint2(r.previous_pixel))].x, 65535.0f) + 1.0f;
+    g_debug[(3u + parity) * n + i] = pdfsim_float4(age, 0.0f, 0.0f, 0.0f);
 }
 
 // 3. Spatial: k neighbours under the heuristic (pdfsim_spatial_resampling). Debug plane 1 gets
@@ -119,7 +129,8 @@ void vgb_pass_shade(pdfsim_uint2 pixel)
     pdfsim_bool has_lobe = dot(lobe.mean, lobe.mean) > 0.0f;
     g_debug[i] = has_lobe ? pdfsim_float4(vmf.axis.x, vmf.axis.y, vmf.axis.z, vmf.sharpness) : pdfsim_float4(0.0f, 0.0f, 0.0f, 0.0f);
     // The spatial pass does not change g_lobes: this is the state the temporal pass stored.
-    g_debug[2u * n + i] = pdfsim_float4(lobe.count, 0.0f, 0.0f, 0.0f);
+    pdfsim_float age = g_debug[(3u + (g_frame[0].params.frame_index & 1u)) * n + i].x;
+    g_debug[2u * n + i] = pdfsim_float4(age, lobe.count, 0.0f, 0.0f);
     if (!pdfsim_bridge_load_surface(pdfsim_int2(pixel), false, s))
     {
         g_beauty[i] = pdfsim_float4(0.0f, 0.0f, 0.0f, 1.0f);
