@@ -43,6 +43,8 @@ VARIANTS = {
     "no-lambda": (["--moving-light-lambda", "0"], ["pdfsim", "hybrid"]),
     "hard": (["--acceptance", "hard"], ["pdfsim", "hybrid"]),
     "independent": (["--estimator-sample", "independent"], ["pdfsim", "hybrid"]),
+    # The visibility-change test on (factor 0: a detected change restarts the lobe; off by default).
+    "vc0": (["--visibility-change-factor", "0"], ["hybrid"]),
 }
 
 PASSES = ["gbuffer", "initial", "temporal", "spatial", "shade"]
@@ -85,11 +87,12 @@ def _modes():
             group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS,
                   seeds=[1]),
             group(["contact"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)],
-                  variants=["talk", "before", "h20", "n0-8", "hard", "independent"]),
+                  variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0"]),
             group(["animated"], METHODS, [("reuse", 1.0)]),
             group(["animated"], ["geometric", "hybrid"], [("adaptive", 1.0)]),
-            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20"]),
+            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0"]),
             group(["glossy"], METHODS, [("reuse", 1.0)], seeds=[1]),
+            group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0"]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbors=list(range(1, 9)),

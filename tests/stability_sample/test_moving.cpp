@@ -10,12 +10,11 @@
 //    weighted over frames 16..27. The issue: "no pdfsim mode worse than geometric", read as the
 //    mean over the seeds of (mode - geometric) <= 2 standard errors of that mean, each mode
 //    against geometric with the same history cap (a shorter cap helps geometric here too). It
-//    holds only for the default with the visibility-change reduction (measured +0.0039 +- 0.0027;
-//    one extra ray per lit pixel, so not the default); the default +0.023, the similarity alone
-//    +0.024, the previous default +0.014, the talk's +0.048: reported as KNOWN FAILURES
-//    (CHECK_NOFAIL). Asserted, at the issue's disocclusion margin: the default with the
-//    visibility-change reduction, and the previous default, are at most 0.02 SMAPE worse than
-//    geometric.
+//    holds for no mode (measured 2026-12-23: the default +0.018, with the visibility-change
+//    reduction +0.007 +- 0.003 at 1.02 rays per pixel, the similarity alone +0.024, the previous
+//    default +0.009, the talk's +0.047): reported as KNOWN FAILURES (CHECK_NOFAIL). Asserted, at
+//    the issue's disocclusion margin: the default with the visibility-change reduction, and the
+//    previous default, are at most 0.02 SMAPE worse than geometric.
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
