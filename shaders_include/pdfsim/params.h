@@ -5,7 +5,7 @@
 // padding rules involved. include/pdfsim/pdfsim.hpp checks sizes and offsets with
 // static_assert and tests/gpu_parity reads a PdfsimParams back on the GPU field by field.
 // PdfsimParams is 128 bytes: exactly the push-constant minimum of Vulkan (no field may be added
-// without removing one; reserved3 is the free slot).
+// without removing one; the last free slot became occlusion_decay).
 #ifndef PDFSIM_PARAMS_H
 #define PDFSIM_PARAMS_H
 #include "platform.h"
@@ -127,7 +127,15 @@ struct PdfsimParams
                                     // sample's scenes), none extra when bias correction already traced it [design
                                     // model; measured on the sample, docs/math.md s.7, docs/results.md "Stability
                                     // where the methods fail"]
-    pdfsim_uint reserved3;          // keep the size 128 bytes (Vulkan's push-constant minimum); write 0
+    pdfsim_float occlusion_decay;   // in [0, 1]; default 1 (off: the talk's behaviour). Where the pixel's lobe has seen
+                                    // light (weight > 0) and this frame's estimator sample was occluded, the lobe
+                                    // history (count and weight sum) is scaled by it before this frame's update: the
+                                    // ray-free form of the visibility-change test above, which reads the initial
+                                    // pass's own shadow ray as the evidence. Lower values hand a pixel an occluder just
+                                    // covered to the geometric test sooner, and penumbra pixels (whose samples are
+                                    // partly occluded every frame) too. Measured on the sample: 0.8 takes the moving
+                                    // occluder from +0.018 to +0.008 SMAPE over geometric and costs the static contact
+                                    // scene 0.0016; 0.5: -0.007 and 0.007 [chosen here; docs/math.md s.7]
 };
 
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
@@ -185,7 +193,7 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.temporal_normal_threshold = 0.5f;
     p.temporal_depth_threshold = 0.1f;
     p.visibility_change_factor = 1.0f;
-    p.reserved3 = 0u;
+    p.occlusion_decay = 1.0f;
     return p;
 }
 

@@ -172,6 +172,8 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 //    shadow-tested at the current surface; occluded, it scales the lobe history by the factor
 //    (pdfsim_lobe_state_reduce, after the cap and the moving-light reduction); one ray, counted in
 //    shadow_rays, shared with the bias correction's when that one already tests the same sample;
+//  - occlusion decay (p.occlusion_decay < 1): where the lobe has seen light but this frame's
+//    estimator sample was occluded, the lobe history is scaled by the factor (no ray);
 //  - the lobe state advances with this frame's estimator sample (pdfsim_lobe_state_update).
 // Uses the temporal random stream.
 PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, PdfsimBridgeSurface surface,
@@ -285,6 +287,13 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     }
     // Reduce before the update (as the moving-light factor): this frame's sample then counts in full.
     if (vis_test && !history_visible) pdfsim_lobe_state_reduce(res.lobe, vis_factor);
+    // Occlusion decay (p.occlusion_decay < 1): the ray-free form of the same evidence. This frame's
+    // estimator sample, traced here by the initial pass, was occluded while the lobe has seen light:
+    // the lobe's confidence shrinks by the factor. In a penumbra this happens every few frames, so
+    // its count settles where decay and growth balance (docs/math.md s.7).
+    pdfsim_float occ_decay = pdfsim_clamp_finite(p.occlusion_decay, 0.0f, 1.0f);
+    if (occ_decay < 1.0f && !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f) && res.lobe.weight > 0.0f)
+        pdfsim_lobe_state_reduce(res.lobe, occ_decay);
     res.reservoir = r;
     pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);
     return res;

@@ -375,7 +375,7 @@ inline pdfsim::PdfsimParams adversarial_params(Rng& r)
     f(p.temporal_normal_threshold);
     f(p.temporal_depth_threshold);
     f(p.visibility_change_factor);
-    if (r.coin(0.1)) p.reserved3 = r.u32();
+    f(p.occlusion_decay);
     return p;
 }
 

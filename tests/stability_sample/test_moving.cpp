@@ -10,11 +10,13 @@
 //    weighted over frames 16..27. The issue: "no pdfsim mode worse than geometric", read as the
 //    mean over the seeds of (mode - geometric) <= 2 standard errors of that mean, each mode
 //    against geometric with the same history cap (a shorter cap helps geometric here too). It
-//    holds for no mode (measured 2026-12-23: the default +0.018, with the visibility-change
+//    holds, and is asserted, for the default with the occlusion decay at 0.5 (--occlusion-decay
+//    0.5, no ray; measured 2026-12-23: -0.007 +- 0.001; off by default because it costs the static
+//    and the study's moving scenes more than it gains, docs/results.md). For the other modes it is
+//    reported as a KNOWN FAILURE (CHECK_NOFAIL): the default +0.018, with the visibility-change
 //    reduction +0.007 +- 0.003 at 1.02 rays per pixel, the similarity alone +0.024, the previous
-//    default +0.009, the talk's +0.047): reported as KNOWN FAILURES (CHECK_NOFAIL). Asserted, at
-//    the issue's disocclusion margin: the default with the visibility-change reduction, and the
-//    previous default, are at most 0.02 SMAPE worse than geometric.
+//    default +0.009, the talk's +0.047. Asserted, at the issue's disocclusion margin: the default
+//    with either fix, and the previous default, are at most 0.02 SMAPE worse than geometric.
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
@@ -72,15 +74,17 @@ TEST_CASE("stability_sample: moving occluder - no pdfsim mode is worse than geom
         const char* args;
         size_t base;
         bool asserted;  // the weaker check (at most 0.02 worse) is asserted for it
+        bool strict;    // "no worse than geometric" is asserted for it (else reported)
     };
     const Mode variants[] = {
-        {"geometric", "--method geometric", 0, false},
-        {"geometric h20", "--method geometric --history-cap 20", 1, false},
-        {"pdfsim (similarity alone)", "--method pdfsim", 0, false},
-        {"hybrid lobe N0=4 h4 (default)", "--method hybrid", 0, false},
-        {"default, visibility change 0", "--method hybrid --visibility-change-factor 0", 0, true},
-        {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20", 1, false},
-        {"hybrid lobe N0=20 h20 (before)", "--method hybrid --n0 20 --history-cap 20", 1, true},
+        {"geometric", "--method geometric", 0, false, false},
+        {"geometric h20", "--method geometric --history-cap 20", 1, false, false},
+        {"pdfsim (similarity alone)", "--method pdfsim", 0, false, false},
+        {"hybrid lobe N0=4 h4 (default)", "--method hybrid", 0, false, false},
+        {"default, visibility change 0", "--method hybrid --visibility-change-factor 0", 0, true, false},
+        {"default, occlusion decay 0.5", "--method hybrid --occlusion-decay 0.5", 0, true, true},
+        {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20", 1, false, false},
+        {"hybrid lobe N0=20 h20 (before)", "--method hybrid --n0 20 --history-cap 20", 1, true, false},
     };
     std::vector<std::vector<double>> changed;
     long pixels = 0;
@@ -101,7 +105,8 @@ TEST_CASE("stability_sample: moving occluder - no pdfsim mode is worse than geom
         std::printf("moving occluder %-28s minus %s %s%s\n", variants[i].name, variants[variants[i].base].name,
                     describe(d).c_str(), holds ? "" : ": KNOWN FAILURE (not counted), worse than geometric");
         INFO(variants[i].name << " minus " << variants[variants[i].base].name << ", smape over changed pixels: " << describe(d));
-        CHECK_NOFAIL(holds);
+        if (variants[i].strict) CHECK(holds);
+        else CHECK_NOFAIL(holds);
         if (variants[i].asserted) CHECK(mean(d) <= 0.02);
     }
 }

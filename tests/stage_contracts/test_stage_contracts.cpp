@@ -510,6 +510,50 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
         CHECK(std::fabs(double(r.lobe.count) - g.expect_count) <= 1e-6 * g.expect_count);
         CHECK(std::fabs(double(r.lobe.weight) - g.expect_weight) <= 1e-6 * std::max(1.0, g.expect_weight));
     }
+    // Occlusion decay (params.h occlusion_decay): no ray ever; where the lobe has seen light and the
+    // estimator sample was occluded the history (count 10, weight 8) is scaled by the decay before
+    // the update; a visible estimator sample, a dark lobe or decay 1 leave it alone. Mutations
+    // caught: the decay dropped (count 11), applied to dark lobes (count 6, weight 0), applied to
+    // visible samples (count 6, weight 5), applied after the update (count 5.5).
+    struct Decay
+    {
+        const char* name;
+        float decay, estimator_weight;
+        bool dark_lobe;
+        double expect_count, expect_weight;
+    };
+    const Decay decays[] = {
+        {"decay 0.5, occluded", 0.5f, 0.0f, false, 6.0, 4.0},
+        {"decay 0, occluded", 0.0f, 0.0f, false, 1.0, 0.0},
+        {"decay 0.5, estimator visible", 0.5f, 1.0f, false, 11.0, 9.0},
+        {"decay 0.5, dark lobe", 0.5f, 0.0f, true, 11.0, 0.0},
+        {"decay 1 (off), occluded", 1.0f, 0.0f, false, 11.0, 8.0},
+    };
+    for (const Decay& d : decays)
+        for (pdfsim_uint reuse : {0u, 1u})
+        {
+            state().visible = false;
+            state().conservative_rays = 0;
+            PdfsimParams p = base_params();
+            p.moving_light_lambda = 0.0f;
+            p.occlusion_decay = d.decay;
+            p.visibility_reuse = reuse;
+            MergeFixture fx = merge_fixture(1.0f);
+            fx.input.estimator_weight = d.estimator_weight;
+            if (d.dark_lobe)
+            {
+                fx.history.lobe.mean = glm::vec3(0.0f);
+                fx.history.lobe.weight = 0.0f;
+            }
+            const PdfsimTemporalResult r = pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input,
+                                                                 pdfsim_uint2(4u, 4u), p);
+            INFO(d.name << " (visibility reuse " << reuse << "): count " << r.lobe.count << ", weight " << r.lobe.weight << ", rays "
+                        << r.shadow_rays);
+            CHECK(r.shadow_rays == 0u);
+            CHECK(state().conservative_rays == 0);
+            CHECK(std::fabs(double(r.lobe.count) - d.expect_count) <= 1e-6 * d.expect_count);
+            CHECK(std::fabs(double(r.lobe.weight) - d.expect_weight) <= 1e-6 * std::max(1.0, d.expect_weight));
+        }
     reset_state();
 }
 
