@@ -487,23 +487,26 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
         {"dark lobe (weight 0)", 0.0f, true, 0u, 11.0, 0.0},
         {"estimator weight NaN (occluded)", std::numeric_limits<float>::quiet_NaN(), false, 1u, 1.0, 0.0},
     };
-    for (const Gate& g : gates)
-    {
+    // One merge of the fixture (history W 1, occluded now) with this estimator weight and lobe.
+    auto merge_with = [](PdfsimParams p, float estimator_weight, bool dark_lobe) {
         state().visible = false;
         state().conservative_rays = 0;
-        PdfsimParams p = base_params();
         p.moving_light_lambda = 0.0f;
-        p.visibility_change_factor = 0.0f;
-        p.visibility_reuse = 1u;
         MergeFixture fx = merge_fixture(1.0f);
-        fx.input.estimator_weight = g.estimator_weight;
-        if (g.dark_lobe)
+        fx.input.estimator_weight = estimator_weight;
+        if (dark_lobe)
         {
             fx.history.lobe.mean = glm::vec3(0.0f);
             fx.history.lobe.weight = 0.0f;
         }
-        const PdfsimTemporalResult r = pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input,
-                                                             pdfsim_uint2(4u, 4u), p);
+        return pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input, pdfsim_uint2(4u, 4u), p);
+    };
+    for (const Gate& g : gates)
+    {
+        PdfsimParams p = base_params();
+        p.visibility_change_factor = 0.0f;
+        p.visibility_reuse = 1u;
+        const PdfsimTemporalResult r = merge_with(p, g.estimator_weight, g.dark_lobe);
         INFO(g.name << ": count " << r.lobe.count << ", weight " << r.lobe.weight << ", rays " << r.shadow_rays);
         CHECK(r.shadow_rays == g.expect_rays);
         CHECK(state().conservative_rays == int(g.expect_rays));
@@ -532,21 +535,10 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
     for (const Decay& d : decays)
         for (pdfsim_uint reuse : {0u, 1u})
         {
-            state().visible = false;
-            state().conservative_rays = 0;
             PdfsimParams p = base_params();
-            p.moving_light_lambda = 0.0f;
             p.occlusion_decay = d.decay;
             p.visibility_reuse = reuse;
-            MergeFixture fx = merge_fixture(1.0f);
-            fx.input.estimator_weight = d.estimator_weight;
-            if (d.dark_lobe)
-            {
-                fx.history.lobe.mean = glm::vec3(0.0f);
-                fx.history.lobe.weight = 0.0f;
-            }
-            const PdfsimTemporalResult r = pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input,
-                                                                 pdfsim_uint2(4u, 4u), p);
+            const PdfsimTemporalResult r = merge_with(p, d.estimator_weight, d.dark_lobe);
             INFO(d.name << " (visibility reuse " << reuse << "): count " << r.lobe.count << ", weight " << r.lobe.weight << ", rays "
                         << r.shadow_rays);
             CHECK(r.shadow_rays == 0u);
