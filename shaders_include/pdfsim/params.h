@@ -123,7 +123,7 @@ struct PdfsimParams
                                     // there, the pixel's visibility changed: the lobe history (count and weight sum)
                                     // is scaled by it before this frame's update, so the hybrid's blend falls back to
                                     // the geometric test; 0 restarts the lobe (uniform, count 1 after the update,
-                                    // c = 0). At most one shadow ray per pixel (0.02 to 0.08 per pixel measured on the
+                                    // c = 0). At most one shadow ray per pixel (0.01 to 0.07 per pixel measured on the
                                     // sample's scenes), none extra when bias correction already traced it [design
                                     // model; measured on the sample, docs/math.md s.7, docs/results.md "Stability
                                     // where the methods fail"]
