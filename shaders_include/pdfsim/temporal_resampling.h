@@ -267,9 +267,12 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     // at this pixel by the initial pass, was occluded. A pixel that keeps seeing light needs no
     // test. Measured on the sample's moving occluder (docs/math.md s.7): the gates take the test
     // from 0.94 to 0.02 extra rays per pixel and keep most of its gain.
+    // The same contradiction drives the occlusion decay below.
+    pdfsim_bool lit_lobe_own_sample_occluded =
+        res.lobe.weight > 0.0f && !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f);
     pdfsim_float vis_factor = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f);
     pdfsim_bool vis_test = vis_factor < 1.0f && p.visibility_reuse != 0u && h_has && h.W > 0.0f && th_c > 0.0f &&
-                           !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f) && res.lobe.weight > 0.0f;
+                           lit_lobe_own_sample_occluded;
     pdfsim_bool history_visible = true;
     pdfsim_bool history_traced = false;
     // Bias correction: the output holds a sample visible here (the history's may not be).
@@ -290,10 +293,10 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     // Occlusion decay (p.occlusion_decay < 1): the ray-free form of the same evidence. This frame's
     // estimator sample, traced here by the initial pass, was occluded while the lobe has seen light:
     // the lobe's confidence shrinks by the factor. In a penumbra this happens every few frames, so
-    // its count settles where decay and growth balance (docs/math.md s.7).
+    // its count settles where decay and growth balance (docs/math.md s.7). (After a visibility-
+    // change restart to weight 0 the decay has nothing left to scale.)
     pdfsim_float occ_decay = pdfsim_clamp_finite(p.occlusion_decay, 0.0f, 1.0f);
-    if (occ_decay < 1.0f && !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f) && res.lobe.weight > 0.0f)
-        pdfsim_lobe_state_reduce(res.lobe, occ_decay);
+    if (occ_decay < 1.0f && lit_lobe_own_sample_occluded) pdfsim_lobe_state_reduce(res.lobe, occ_decay);
     res.reservoir = r;
     pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);
     return res;

@@ -17,6 +17,13 @@
 // a quarter of the estimator cap's default 20].
 #define VGB_SHORT_HISTORY_FRAMES 5.0f
 
+// Debug plane holding the pixel ages this frame writes (previous = false) or last frame wrote
+// (frame_constants.h, planes 3 and 4).
+pdfsim_uint vgb_age_plane(pdfsim_bool previous)
+{
+    return 3u + ((g_frame[0].params.frame_index + (previous ? 1u : 0u)) & 1u);
+}
+
 void vgb_add_rays(pdfsim_uint i, pdfsim_uint rays)
 {
     pdfsim_uint n = vgb_pixel_count();
@@ -52,13 +59,12 @@ void vgb_pass_temporal(pdfsim_uint2 pixel)
 {
     pdfsim_uint i = vgb_pixel_index(pixel);
     pdfsim_uint n = vgb_pixel_count();
-    pdfsim_uint parity = g_frame[0].params.frame_index & 1u;
     PdfsimBridgeSurface s;
     if (!pdfsim_bridge_load_surface(pdfsim_int2(pixel), false, s))
     {
         g_temporal[i] = pdfsim_reservoir_pack(pdfsim_reservoir_empty());
         g_lobes[i] = vgb_lobe_pack(pdfsim_lobe_state_reset());
-        g_debug[(3u + parity) * n + i] = pdfsim_float4(0.0f, 0.0f, 0.0f, 0.0f);
+        g_debug[vgb_age_plane(false) * n + i] = pdfsim_float4(0.0f, 0.0f, 0.0f, 0.0f);
         return;
     }
     PdfsimTemporalInput h;
@@ -76,8 +82,8 @@ void vgb_pass_temporal(pdfsim_uint2 pixel)
     pdfsim_float age = 1.0f;
     if (!r.disoccluded && r.previous_pixel.x >= 0 && r.previous_pixel.y >= 0 && pdfsim_uint(r.previous_pixel.x) < vgb_width() &&
         pdfsim_uint(r.previous_pixel.y) < vgb_height())
-        age = min(g_debug[(4u - parity) * n + vgb_pixel_index(pdfsim_uint2(r.previous_pixel))].x, 65535.0f) + 1.0f;
-    g_debug[(3u + parity) * n + i] = pdfsim_float4(age, 0.0f, 0.0f, 0.0f);
+        age = min(g_debug[vgb_age_plane(true) * n + vgb_pixel_index(pdfsim_uint2(r.previous_pixel))].x, 65535.0f) + 1.0f;
+    g_debug[vgb_age_plane(false) * n + i] = pdfsim_float4(age, 0.0f, 0.0f, 0.0f);
 }
 
 // 3. Spatial: k neighbours under the heuristic (pdfsim_spatial_resampling). Debug plane 1 gets
@@ -129,7 +135,7 @@ void vgb_pass_shade(pdfsim_uint2 pixel)
     pdfsim_bool has_lobe = dot(lobe.mean, lobe.mean) > 0.0f;
     g_debug[i] = has_lobe ? pdfsim_float4(vmf.axis.x, vmf.axis.y, vmf.axis.z, vmf.sharpness) : pdfsim_float4(0.0f, 0.0f, 0.0f, 0.0f);
     // The spatial pass does not change g_lobes: this is the state the temporal pass stored.
-    pdfsim_float age = g_debug[(3u + (g_frame[0].params.frame_index & 1u)) * n + i].x;
+    pdfsim_float age = g_debug[vgb_age_plane(false) * n + i].x;
     g_debug[2u * n + i] = pdfsim_float4(age, lobe.count, 0.0f, 0.0f);
     if (!pdfsim_bridge_load_surface(pdfsim_int2(pixel), false, s))
     {
