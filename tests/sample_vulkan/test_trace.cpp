@@ -161,7 +161,7 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
           "[sample_vulkan][gpu]") {
     const std::string a = fresh_dir("trace_seed5"), b = fresh_dir("trace_seed6_knobs");
     const nlohmann::json ra = run_trace(a, "--seed 5");
-    const nlohmann::json rb = run_trace(b, "--seed 6 --validate --hybrid-count reservoir --n0 7 --moving-light-lambda 0 --estimator-cap 12 "
+    const nlohmann::json rb = run_trace(b, "--seed 6 --validate --hybrid-count reservoir --n0 7 --moving-light-lambda 0 --estimator-cap 2 "
                                            "--history-cap 5 --alpha 40 --beta 12 --acceptance hard --estimator-sample independent "
                                            "--occlusion-decay 0.5");
     // Both references rendered (no cache), with other seeds and other knobs: identical.
@@ -173,7 +173,8 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
     // frames, the box's disocclusions less, and no surface pixel is below 1 or above 5, in both
     // runs (run a keeps the moving-light reduction, which shortens the lobe count but not the
     // age). The lobe count (lobe_count.exr) is never above the age: it starts with the history and
-    // restarts at a lobe's first visible sample.
+    // restarts at a lobe's first visible sample. Run b caps the estimator at 2 frames, so there the
+    // count stays at 3 or below while the age reaches 5: an age view that showed the count fails.
     for (const std::string& dir : {a, b}) {
         vgb::ImageRGBA age = read_image(dir, "age"), count = read_image(dir, "lobe_count"), pos = read_image(dir, "position");
         size_t surface = 0, full = 0, out_of_range = 0, count_above = 0;
@@ -189,6 +190,11 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
         CHECK(out_of_range == 0);
         CHECK(full * 2 > surface);
         CHECK(count_above == 0);
+        if (dir == b) {
+            size_t count_over_cap = 0;
+            for (size_t i = 0; i < size_t(count.width) * count.height; ++i) count_over_cap += count.rgba[i * 4] > 3.0f;
+            CHECK(count_over_cap == 0);
+        }
     }
     // Under validation the trace's extra dispatches, copies and read-backs add no message.
     CHECK(rb["validation"] == true);
@@ -198,7 +204,7 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
     CHECK(p["hybrid_count"] == 1);  // PDFSIM_HYBRID_COUNT_RESERVOIR
     CHECK(p["hybrid_count_scale"] == 7.0);
     CHECK(p["moving_light_lambda"] == 0.0);
-    CHECK(p["estimator_cap"] == 12.0);
+    CHECK(p["estimator_cap"] == 2.0);
     CHECK(p["history_cap"] == 5.0);
     CHECK(p["vmf_alpha"] == 40.0);
     CHECK(p["vmf_beta"] == 12.0);
