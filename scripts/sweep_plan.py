@@ -45,10 +45,11 @@ VARIANTS = {
     "independent": (["--estimator-sample", "independent"], ["pdfsim", "hybrid"]),
     # The visibility-change test on (factor 0: a detected change restarts the lobe; off by default).
     "vc0": (["--visibility-change-factor", "0"], ["hybrid"]),
-    # The occlusion decay (no ray; off by default): the lobe history scaled where its own sample was occluded.
-    "od0.8": (["--occlusion-decay", "0.8"], ["hybrid"]),
-    "od0.65": (["--occlusion-decay", "0.65"], ["hybrid"]),
-    "od0.5": (["--occlusion-decay", "0.5"], ["hybrid"]),
+    # The history rise (no ray; default ratio 2, every method): "rise0" turns it off (the talk's
+    # temporal merge), "rise1.5" and "rise3" bracket the default (docs/math.md s.7 "History rise").
+    "rise0": (["--history-rise-ratio", "0"], ["geometric", "pdfsim", "hybrid"]),
+    "rise1.5": (["--history-rise-ratio", "1.5"], ["hybrid"]),
+    "rise3": (["--history-rise-ratio", "3"], ["hybrid"]),
 }
 
 PASSES = ["gbuffer", "initial", "temporal", "spatial", "shade"]
@@ -91,12 +92,12 @@ def _modes():
             group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS,
                   seeds=[1]),
             group(["contact"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)],
-                  variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "od0.8", "od0.65", "od0.5"]),
+                  variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "rise0", "rise1.5", "rise3"]),
             group(["animated"], METHODS, [("reuse", 1.0)]),
             group(["animated"], ["geometric", "hybrid"], [("adaptive", 1.0)]),
-            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0", "od0.8", "od0.65", "od0.5"]),
+            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0", "rise0", "rise1.5", "rise3"]),
             group(["glossy"], METHODS, [("reuse", 1.0)], seeds=[1]),
-            group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "od0.8", "od0.65", "od0.5"]),
+            group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "rise0", "rise1.5", "rise3"]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbors=list(range(1, 9)),

@@ -62,8 +62,8 @@ inline std::string validate_params(const PdfsimParams& p)
     if (!finite(p.temporal_depth_threshold)) return "temporal_depth_threshold must be finite (<= 0 turns the depth test off)";
     if (!finite(p.visibility_change_factor) || p.visibility_change_factor < 0.0f || p.visibility_change_factor > 1.0f)
         return "visibility_change_factor must be in [0, 1] (1 turns the visibility-change reduction off)";
-    if (!finite(p.occlusion_decay) || p.occlusion_decay < 0.0f || p.occlusion_decay > 1.0f)
-        return "occlusion_decay must be in [0, 1] (1 turns the occlusion decay off)";
+    if (!finite(p.history_rise_ratio) || (p.history_rise_ratio != 0.0f && p.history_rise_ratio < 1.0f))
+        return "history_rise_ratio must be 0 (off) or a finite ratio >= 1";
     return std::string();
 }
 

@@ -39,7 +39,7 @@ static_assert(offsetof(PdfsimParams, temporal_search_radius) == 108, "PdfsimPara
 static_assert(offsetof(PdfsimParams, temporal_normal_threshold) == 112, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, temporal_depth_threshold) == 116, "PdfsimParams layout");
 static_assert(offsetof(PdfsimParams, visibility_change_factor) == 120, "PdfsimParams layout");
-static_assert(offsetof(PdfsimParams, occlusion_decay) == 124, "PdfsimParams layout");
+static_assert(offsetof(PdfsimParams, history_rise_ratio) == 124, "PdfsimParams layout");
 static_assert(sizeof(PdfsimPackedReservoir) == 16, "PdfsimPackedReservoir is 16 bytes per pixel");
 static_assert(sizeof(PdfsimPackedLobeState) == 4, "PdfsimPackedLobeState is 4 bytes per pixel");
 static_assert(sizeof(PdfsimPackedLobeState8) == 8, "PdfsimPackedLobeState8 is 8 bytes per pixel");

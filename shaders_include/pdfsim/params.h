@@ -5,7 +5,8 @@
 // padding rules involved. include/pdfsim/pdfsim.hpp checks sizes and offsets with
 // static_assert and tests/gpu_parity reads a PdfsimParams back on the GPU field by field.
 // PdfsimParams is 128 bytes: exactly the push-constant minimum of Vulkan (no field may be added
-// without removing one; the last free slot became occlusion_decay).
+// without removing one; the last free slot became history_rise_ratio, in the place of the
+// occlusion decay it replaced, docs/math.md s.7).
 #ifndef PDFSIM_PARAMS_H
 #define PDFSIM_PARAMS_H
 #include "platform.h"
@@ -127,15 +128,16 @@ struct PdfsimParams
                                     // sample's scenes), none extra when bias correction already traced it [design
                                     // model; measured on the sample, docs/math.md s.7, docs/results.md "Stability
                                     // where the methods fail"]
-    pdfsim_float occlusion_decay;   // in [0, 1]; default 1 (off: the talk's behaviour). Where the pixel's lobe has seen
-                                    // light (weight > 0) and this frame's estimator sample was occluded, the lobe
-                                    // history (count and weight sum) is scaled by it before this frame's update: the
-                                    // ray-free form of the visibility-change test above, which reads the initial
-                                    // pass's own shadow ray as the evidence. Lower values hand a pixel an occluder just
-                                    // covered to the geometric test sooner, and penumbra pixels (whose samples are
-                                    // partly occluded every frame) too. Measured on the sample: 0.8 takes the moving
-                                    // occluder from +0.018 to +0.008 SMAPE over geometric and costs the static contact
-                                    // scene 0.0016; 0.5: -0.007 and 0.007 [chosen here; docs/math.md s.7]
+    pdfsim_float history_rise_ratio;  // r >= 1, or 0 (off: the talk's behaviour); default 2. With visibility reuse,
+                                    // 1/M and bias correction off: where this frame's sample contributes p^(y) W at the
+                                    // pixel more than r times the history's sample (its p^ at the current surface
+                                    // times its W), the history's M is capped at r * max(current M, 1) for this merge
+                                    // (a tighter history_cap). A pixel an occluder just uncovered holds a history
+                                    // its occluded frames darkened (visibility reuse gives them W = 0); the cap lets
+                                    // its visible samples replace it within a few frames instead of about
+                                    // history_cap. No ray. Values below 1 or not finite turn it off; the unbiased
+                                    // modes (pairwise, bias correction) ignore it. Measured on the sample,
+                                    // docs/math.md s.7 "History rise" [chosen here]
 };
 
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
@@ -193,7 +195,7 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.temporal_normal_threshold = 0.5f;
     p.temporal_depth_threshold = 0.1f;
     p.visibility_change_factor = 1.0f;
-    p.occlusion_decay = 1.0f;
+    p.history_rise_ratio = 2.0f;
     return p;
 }
 

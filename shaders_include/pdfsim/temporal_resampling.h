@@ -158,6 +158,9 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 // history_input.history_valid = false or history.found = false is a disocclusion: the reservoir is the
 // current one and the lobe state restarts from pdfsim_lobe_state_reset(). Otherwise:
 //  - the history's M is capped at p.history_cap * max(current M, 1) [RTXDI];
+//  - history rise (p.history_rise_ratio >= 1; visibility reuse, 1/M, bias correction off): where
+//    this frame's sample contributes more than r times what the history's does, the history's M
+//    is capped at r * max(current M, 1);
 //  - the moving-light reduction exp(lambda (dot - 1)) of the history lobe compares the direction
 //    from the previous surface to the history's light sample in the previous and the current
 //    pose (so camera motion does not count as light motion) [talk];
@@ -172,8 +175,6 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 //    shadow-tested at the current surface; occluded, it scales the lobe history by the factor
 //    (pdfsim_lobe_state_reduce, after the cap and the moving-light reduction); one ray, counted in
 //    shadow_rays, shared with the bias correction's when that one already tests the same sample;
-//  - occlusion decay (p.occlusion_decay < 1): where the lobe has seen light but this frame's
-//    estimator sample was occluded, the lobe history is scaled by the factor (no ray);
 //  - the lobe state advances with this frame's estimator sample (pdfsim_lobe_state_update).
 // Uses the temporal random stream.
 PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, PdfsimBridgeSurface surface,
@@ -212,10 +213,27 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     pdfsim_bool c_has = current.light_id != PDFSIM_INVALID_LIGHT;
     pdfsim_float tc_c = c_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, current.light_id, current.light_uv, false)) : 0.0f;
     pdfsim_float th_c = h_has ? pdfsim_sanitize_weight(pdfsim_bridge_target(surface, h.light_id, h.light_uv, false)) : 0.0f;
-    pdfsim_float mc = pdfsim_sanitize_weight(current.M);
-    pdfsim_float mh = pdfsim_sanitize_weight(h.M);
+    // History rise (p.history_rise_ratio = r >= 1; visibility reuse on, 1/M, bias correction off): p^ W
+    // of this frame's sample estimates the pixel's light now (its visibility traced by the initial
+    // pass; 0 when occluded), p^ W of the history's sample at this surface what the history holds.
+    // Under visibility reuse a pixel that was in shadow keeps a history its occluded frames
+    // darkened, and with 1/M it brightens by only about 1 / history_cap per frame after an
+    // occluder uncovers it: visible samples against a history r times darker cap the history at
+    // r times the current M, so it is replaced within a few frames. A static penumbra also draws
+    // visible samples against a darker history; the cap then shortens its history for that frame,
+    // which brightens it a little (measured in docs/math.md s.7). The pairwise normalizations and
+    // the bias correction leave it off: they are the unbiased modes, and a cap chosen from the
+    // samples' own weights makes the confidence weights depend on the samples they weigh (measured:
+    // +6 % on tests/statistics' temporal supports). Without visibility reuse an occluded sample
+    // keeps its weight, so there is no darkened history to replace.
     pdfsim_bool corrected = pdfsim_bias_correction_active(p);
     pdfsim_bool inv_m = p.normalization == PDFSIM_NORMALIZATION_INV_M;
+    pdfsim_float rise = p.history_rise_ratio;
+    if (p.visibility_reuse != 0u && inv_m && !corrected && pdfsim_is_finite(rise) && rise >= 1.0f &&
+        tc_c * current.W > rise * (th_c * h.W))
+        pdfsim_reservoir_cap_m(h, rise * max(current.M, 1.0f));
+    pdfsim_float mc = pdfsim_sanitize_weight(current.M);
+    pdfsim_float mh = pdfsim_sanitize_weight(h.M);
     PdfsimReservoir r = pdfsim_reservoir_empty();
     pdfsim_bool took_current = false;
     pdfsim_bool took_history = false;
@@ -267,7 +285,6 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     // at this pixel by the initial pass, was occluded. A pixel that keeps seeing light needs no
     // test. Measured on the sample's moving occluder (docs/math.md s.7): the gates take the test
     // from 0.94 to 0.02 extra rays per pixel and keep most of its gain.
-    // The same contradiction drives the occlusion decay below.
     pdfsim_bool lit_lobe_own_sample_occluded =
         res.lobe.weight > 0.0f && !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f);
     pdfsim_float vis_factor = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f);
@@ -290,13 +307,6 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     }
     // Reduce before the update (as the moving-light factor): this frame's sample then counts in full.
     if (vis_test && !history_visible) pdfsim_lobe_state_reduce(res.lobe, vis_factor);
-    // Occlusion decay (p.occlusion_decay < 1): the ray-free form of the same evidence. This frame's
-    // estimator sample, traced here by the initial pass, was occluded while the lobe has seen light:
-    // the lobe's confidence shrinks by the factor. In a penumbra this happens every few frames, so
-    // its count settles where decay and growth balance (docs/math.md s.7). (After a visibility-
-    // change restart to weight 0 the decay has nothing left to scale.)
-    pdfsim_float occ_decay = pdfsim_clamp_finite(p.occlusion_decay, 0.0f, 1.0f);
-    if (occ_decay < 1.0f && lit_lobe_own_sample_occluded) pdfsim_lobe_state_reduce(res.lobe, occ_decay);
     res.reservoir = r;
     pdfsim_lobe_state_update(res.lobe, history_input.estimator_dir, history_input.estimator_weight, p.estimator_cap);
     return res;

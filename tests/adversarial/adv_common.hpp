@@ -375,7 +375,7 @@ inline pdfsim::PdfsimParams adversarial_params(Rng& r)
     f(p.temporal_normal_threshold);
     f(p.temporal_depth_threshold);
     f(p.visibility_change_factor);
-    f(p.occlusion_decay);
+    f(p.history_rise_ratio);
     return p;
 }
 

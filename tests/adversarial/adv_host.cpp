@@ -65,7 +65,7 @@ bool documented_valid(const PdfsimParams& p)
            p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS && fin(p.temporal_normal_threshold) &&
            p.temporal_normal_threshold >= -1.0f && p.temporal_normal_threshold <= 1.0f && fin(p.temporal_depth_threshold) &&
            fin(p.visibility_change_factor) && p.visibility_change_factor >= 0.0f && p.visibility_change_factor <= 1.0f &&
-           fin(p.occlusion_decay) && p.occlusion_decay >= 0.0f && p.occlusion_decay <= 1.0f;
+           fin(p.history_rise_ratio) && (p.history_rise_ratio == 0.0f || p.history_rise_ratio >= 1.0f);
 }
 
 }  // namespace
@@ -98,7 +98,7 @@ TEST_CASE("adversarial: validate_params accepts the defaults and in-range variat
         p.temporal_normal_threshold = float(2.0 * rng.uniform() - 1.0);
         p.temporal_depth_threshold = float(2.0 * rng.uniform() - 0.5);
         p.visibility_change_factor = float(rng.uniform());
-        p.occlusion_decay = float(rng.uniform());
+        p.history_rise_ratio = rng.coin(0.25) ? 0.0f : float(1.0 + 4.0 * rng.uniform());
         p.frame_index = rng.u32();
         p.viewport_width = rng.u32();
         p.viewport_height = rng.u32();
@@ -128,7 +128,8 @@ TEST_CASE("adversarial: validate_params rejects out-of-range enum, count and ran
         ADV_BAD_U(temporal_search_radius, 3u), ADV_BAD_U(temporal_search_radius, 0xffffffffu),
         ADV_BAD_F(temporal_normal_threshold, 0x3fc00000u /* 1.5 */), ADV_BAD_F(temporal_normal_threshold, 0xbf800001u /* -1 - ulp */),
         ADV_BAD_F(visibility_change_factor, 0x3f800001u /* 1 + ulp */), ADV_BAD_F(visibility_change_factor, 0xbf800000u /* -1 */),
-        ADV_BAD_F(occlusion_decay, 0x3f800001u /* 1 + ulp */), ADV_BAD_F(occlusion_decay, 0x80000001u /* -denormal */),
+        ADV_BAD_F(history_rise_ratio, 0x3f7fffffu /* 1 - ulp */), ADV_BAD_F(history_rise_ratio, 0x80000001u /* -denormal */),
+        ADV_BAD_F(history_rise_ratio, 0xbf800000u /* -1 */),
     });
 }
 
@@ -140,7 +141,7 @@ TEST_CASE("adversarial: validate_params rejects NaN and Inf in every float field
         ADV_NONFINITE(vmf_alpha), ADV_NONFINITE(vmf_beta), ADV_NONFINITE(hard_threshold),
         ADV_NONFINITE(hybrid_count_scale), ADV_NONFINITE(estimator_cap), ADV_NONFINITE(moving_light_lambda),
         ADV_NONFINITE(history_cap), ADV_NONFINITE(spatial_radius), ADV_NONFINITE(temporal_normal_threshold),
-        ADV_NONFINITE(temporal_depth_threshold), ADV_NONFINITE(visibility_change_factor), ADV_NONFINITE(occlusion_decay),
+        ADV_NONFINITE(temporal_depth_threshold), ADV_NONFINITE(visibility_change_factor), ADV_NONFINITE(history_rise_ratio),
     });
 }
 

@@ -467,5 +467,5 @@ TEST_CASE("adversarial: params.h defaults", "[adversarial][params]")
     CHECK(p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS);
     CHECK(p.visibility_change_factor >= 0.0f);
     CHECK(p.visibility_change_factor <= 1.0f);
-    CHECK(p.occlusion_decay == 1.0f);
+    CHECK(p.history_rise_ratio == 2.0f);
 }

@@ -194,7 +194,7 @@ namespace {
     X(hard_threshold) X(large_sharpness_approx) X(hybrid_count_scale) X(estimator_cap) X(moving_light_lambda) \
     X(history_cap) X(initial_candidates) X(spatial_samples) X(spatial_radius) X(visibility_reuse) X(estimator_sample) \
     X(frame_index) X(viewport_width) X(viewport_height) X(bias_correction) X(temporal_search_radius) \
-    X(temporal_normal_threshold) X(temporal_depth_threshold) X(visibility_change_factor) X(occlusion_decay)
+    X(temporal_normal_threshold) X(temporal_depth_threshold) X(visibility_change_factor) X(history_rise_ratio)
 
 template <class T>
 uint32_t field_bits(T v)

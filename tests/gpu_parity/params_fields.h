@@ -34,4 +34,4 @@
     PARAMS_STORE((O) + 28u, PARAMS_BITS((P).temporal_normal_threshold)); \
     PARAMS_STORE((O) + 29u, PARAMS_BITS((P).temporal_depth_threshold)); \
     PARAMS_STORE((O) + 30u, PARAMS_BITS((P).visibility_change_factor)); \
-    PARAMS_STORE((O) + 31u, PARAMS_BITS((P).occlusion_decay))
+    PARAMS_STORE((O) + 31u, PARAMS_BITS((P).history_rise_ratio))

@@ -221,8 +221,8 @@ PDFSIM_FUNC PdfsimParams parity_stage_params(pdfsim_uint row)
     p.temporal_depth_threshold = dt == 0u ? 0.1f : (dt == 1u ? 0.02f : (dt == 2u ? 0.0f : 0.5f));
     pdfsim_uint vc = (b >> 27u) & 3u;  // 1: off (the talk's behaviour); 0, 0.5, 0.25: the visibility-change reduction
     p.visibility_change_factor = vc == 0u ? 1.0f : (vc == 1u ? 0.0f : (vc == 2u ? 0.5f : 0.25f));
-    pdfsim_uint od = (b >> 29u) & 3u;  // 1: off; 0.5, 0.8, 0: the occlusion decay
-    p.occlusion_decay = od == 0u ? 1.0f : (od == 1u ? 0.5f : (od == 2u ? 0.8f : 0.0f));
+    pdfsim_uint hr = (b >> 29u) & 3u;  // the history rise: 2 (default), 0 (off), 1, 1.5
+    p.history_rise_ratio = hr == 0u ? 2.0f : (hr == 1u ? 0.0f : (hr == 2u ? 1.0f : 1.5f));
     return p;
 }
 PDFSIM_FUNC pdfsim_uint2 parity_stage_pixel(pdfsim_uint row)
@@ -358,7 +358,7 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
         PARITY_STORE_X(o + 28u, p.temporal_normal_threshold);
         PARITY_STORE_X(o + 29u, p.temporal_depth_threshold);
         PARITY_STORE_X(o + 30u, p.visibility_change_factor);
-        PARITY_STORE_X(o + 31u, p.occlusion_decay);
+        PARITY_STORE_X(o + 31u, p.history_rise_ratio);
         break;
     }
     // ---- reservoir.h (reservoir r: id u4, f8..13; second reservoir: id u5, f14..19) ----

@@ -513,49 +513,75 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
         CHECK(std::fabs(double(r.lobe.count) - g.expect_count) <= 1e-6 * g.expect_count);
         CHECK(std::fabs(double(r.lobe.weight) - g.expect_weight) <= 1e-6 * std::max(1.0, g.expect_weight));
     }
-    // Occlusion decay (params.h occlusion_decay): no ray ever; where the lobe has seen light and the
-    // estimator sample was occluded the history (count 10, weight 8) is scaled by the decay before
-    // the update; a visible estimator sample, a dark lobe or decay 1 leave it alone. Mutations
-    // caught: the decay dropped (count 11), applied to dark lobes (count 6, weight 0), applied to
-    // visible samples (count 6, weight 5), applied after the update (count 5.5).
-    struct Decay
-    {
-        const char* name;
-        float decay, estimator_weight;
-        bool dark_lobe;
-        double expect_count, expect_weight;
-    };
-    const Decay decays[] = {
-        {"decay 0.5, occluded", 0.5f, 0.0f, false, 6.0, 4.0},
-        {"decay 0, occluded", 0.0f, 0.0f, false, 1.0, 0.0},
-        {"decay 0.5, estimator visible", 0.5f, 1.0f, false, 11.0, 9.0},
-        {"decay 0.5, dark lobe", 0.5f, 0.0f, true, 11.0, 0.0},
-        {"decay 1 (off), occluded", 1.0f, 0.0f, false, 11.0, 8.0},
-    };
-    for (const Decay& d : decays)
-        for (pdfsim_uint reuse : {0u, 1u})
-        {
-            PdfsimParams p = base_params();
-            p.occlusion_decay = d.decay;
-            p.visibility_reuse = reuse;
-            const PdfsimTemporalResult r = merge_with(p, d.estimator_weight, d.dark_lobe);
-            INFO(d.name << " (visibility reuse " << reuse << "): count " << r.lobe.count << ", weight " << r.lobe.weight << ", rays "
-                        << r.shadow_rays);
-            CHECK(r.shadow_rays == 0u);
-            CHECK(state().conservative_rays == 0);
-            CHECK(std::fabs(double(r.lobe.count) - d.expect_count) <= 1e-6 * d.expect_count);
-            CHECK(std::fabs(double(r.lobe.weight) - d.expect_weight) <= 1e-6 * std::max(1.0, d.expect_weight));
-        }
     reset_state();
 }
 
 // ---------------------------------------------------------------------------------------------
-// Spatial merge with PDFSIM_HEURISTIC_LIN: a neighbour's light sample is reused only if it lies
-// farther than lin_min_distance from THIS pixel's surface (heuristics.h: "the distance from this
-// pixel's surface to the neighbour's light sample"). The only sample on offer is the neighbour's
-// (the canonical reservoir is empty), so the merged reservoir holds it iff it was reused. The
-// sample is placed 0.05 from one surface and about 3 from the other. Mutation caught: the
-// connection length measured from the neighbour's surface (both cases flip).
+// Temporal merge: the history rise (params.h history_rise_ratio r). All targets are 1, so a
+// sample's contribution p^ W is its W. This frame's reservoir has W 1 (visible) and M 1; the
+// history has M 5, capped first at history_cap 4 x 1 = 4. Where 1 > r x history W (visibility
+// reuse on, 1/M, bias correction off), the history's M is capped again at r x 1. Expected,
+// computed by hand from the 1/M formula: M_out = 1 + M_h and W_out = (1 x 1 + W_h x M_h) / M_out.
+// Cases: r 2 with history W 0.4 (rises: M_h 2, M 3, W 0.6), 0.6 (no: M 5, W 0.68), 0 (occluded
+// every frame: M 3, W 1/3); r 1 with W 0.9 (M_h 1: M 2, W 0.95); r 0 (off: M 5, W 0.52); this
+// frame's sample occluded (W 0: never rises, M 5); no visibility reuse or bias correction on
+// (never rises: M 5). The pairwise normalizations (unbiased, so they ignore the rule) must give
+// the same reservoir with r 2 as with r 0. Mutations caught: the rule dropped (M 5 where 3 is
+// expected), the comparison reversed (W 0.6 rises), the cap at r x the history's M (M 5), applied
+// in an unbiased mode or without visibility reuse (M 3).
+// ---------------------------------------------------------------------------------------------
+TEST_CASE("stage contracts: the history rise caps a darker history's M where this frame's sample is brighter", "[stages][cpu]")
+{
+    reset_state();
+    struct Case
+    {
+        const char* name;
+        float rise, history_w, current_w;
+        pdfsim_uint visibility_reuse, bias_correction;
+        double expect_m, expect_w;  // expect_w < 0: not checked (the bias correction's 1/Z decides it)
+    };
+    const Case cases[] = {
+        {"r 2, history W 0.4", 2.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 3.0, 0.6},
+        {"r 2, history W 0.6", 2.0f, 0.6f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, (1.0 + 0.6 * 4.0) / 5.0},
+        {"r 2, history W 0 (occluded)", 2.0f, 0.0f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 3.0, 1.0 / 3.0},
+        {"r 1, history W 0.9", 1.0f, 0.9f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 2.0, 0.95},
+        {"r 0 (off), history W 0.4", 0.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, (1.0 + 0.4 * 4.0) / 5.0},
+        {"r 2, current sample occluded", 2.0f, 0.4f, 0.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, 0.4 * 4.0 / 5.0},
+        {"r 2, no visibility reuse", 2.0f, 0.4f, 1.0f, 0u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, (1.0 + 0.4 * 4.0) / 5.0},
+        {"r 2, bias correction ray traced", 2.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_RAY_TRACED, 5.0, -1.0},
+    };
+    auto merge = [](const Case& c, pdfsim_uint norm, float rise) {
+        state().visible = true;
+        PdfsimParams p = base_params();
+        p.moving_light_lambda = 0.0f;
+        p.normalization = norm;
+        p.history_rise_ratio = rise;
+        p.visibility_reuse = c.visibility_reuse;
+        p.bias_correction = c.bias_correction;
+        MergeFixture fx = merge_fixture(c.history_w);
+        fx.current.W = c.current_w;
+        return pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input, pdfsim_uint2(4u, 4u), p);
+    };
+    for (const Case& c : cases)
+    {
+        const PdfsimTemporalResult r = merge(c, PDFSIM_NORMALIZATION_INV_M, c.rise);
+        INFO(c.name << " (1/M): M " << r.reservoir.M << " (expected " << c.expect_m << "), W " << r.reservoir.W << " (expected "
+                    << c.expect_w << ")");
+        CHECK(r.reservoir.M == Approx(c.expect_m));
+        if (c.expect_w >= 0.0) CHECK(r.reservoir.W == Approx(c.expect_w).margin(1e-7));
+        for (pdfsim_uint norm : {PDFSIM_NORMALIZATION_PAIRWISE, PDFSIM_NORMALIZATION_PAIRWISE_SOFT})
+        {
+            const PdfsimTemporalResult on = merge(c, norm, c.rise), off = merge(c, norm, 0.0f);
+            INFO(c.name << " (normalization " << norm << "): M " << on.reservoir.M << " W " << on.reservoir.W
+                        << "; without the rise M " << off.reservoir.M << " W " << off.reservoir.W);
+            CHECK(on.reservoir.M == off.reservoir.M);
+            CHECK(on.reservoir.W == off.reservoir.W);
+            CHECK(on.reservoir.light_id == off.reservoir.light_id);
+        }
+    }
+    reset_state();
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST_CASE("stage contracts: Lin gating measures the connection from this pixel's surface", "[stages][cpu]")
 {

@@ -135,6 +135,10 @@ TEST_CASE("statistics: pdfsim_temporal_merge MIS is unbiased across supports and
             PdfsimParams p = pdfsim_params_default();
             p.normalization = mode;
             p.history_cap = 20.0f;
+            // The 1/M prediction below is for the fixed cap alone: the history rise (1/M only) caps
+            // by the samples' own contributions, which no closed form here predicts. (With it on,
+            // measured: the 1/M bias falls from -0.94 to -0.63 in the first case.)
+            p.history_rise_ratio = 0.0f;
             const double m_h_capped = std::min(static_cast<double>(c.m_h), 20.0 * std::max(c.m_c, 1));
             const float m_expected = static_cast<float>(c.m_c + m_h_capped);
             std::mt19937 rng(seed++);

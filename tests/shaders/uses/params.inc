@@ -17,7 +17,7 @@
     acc_u += PDFSIM_ESTIMATOR_SAMPLE_SHARED + PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT;
     acc_u += PDFSIM_BIAS_CORRECTION_OFF + PDFSIM_BIAS_CORRECTION_RAY_TRACED + (pdfsim_bias_correction_active(p) ? 1u : 0u);
     acc_u += PDFSIM_MAX_INITIAL_CANDIDATES + PDFSIM_MAX_SPATIAL_SAMPLES + PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS;
-    acc_f += p.temporal_normal_threshold + p.temporal_depth_threshold + p.visibility_change_factor + p.occlusion_decay;
+    acc_f += p.temporal_normal_threshold + p.temporal_depth_threshold + p.visibility_change_factor + p.history_rise_ratio;
     acc_f += p.normal_threshold + p.depth_threshold + p.roughness_threshold + p.albedo_threshold;
     acc_f += p.lin_min_roughness + p.lin_min_distance + p.vmf_alpha + p.vmf_beta + p.hard_threshold;
     acc_f += p.hybrid_count_scale + p.estimator_cap + p.moving_light_lambda + p.history_cap + p.spatial_radius;
