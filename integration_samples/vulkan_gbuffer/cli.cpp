@@ -44,8 +44,9 @@ const char* usage_text() {
            "  --moving-light-lambda F  moving-light count reduction, 0..1e9 (0: off); default 1000\n"
            "  --visibility-change-factor F  lobe history scale where a lit lobe's own sample and the history\n"
            "                        sample are occluded now, 0..1 (1: off, no extra ray); default 1\n"
-           "  --occlusion-decay F   lobe history scale where a lit lobe's own sample is occluded (no ray),\n"
-           "                        0..1 (1: off); default 1\n"
+           "  --history-rise-ratio F  r: where this frame's visible sample is r times brighter than the\n"
+           "                        history, the history keeps at most r x the current M; 0 (off) or\n"
+           "                        1..1e6; default 2\n"
            "  --spatial-lobes L     current|previous: the spatial pass compares this frame's lobe states or the\n"
            "                        previous frame's (FrameContext::set_spatial_lobes); default current\n"
            "  --estimator-cap F     estimator history cap in frames, 1..30.75; default 20\n"
@@ -145,7 +146,12 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--n0") o.n0 = parse_positive(a, value(), 1.0e6f);
         else if (a == "--moving-light-lambda") o.moving_light_lambda = parse_float(a, value(), 0.0f, 1.0e9f);
         else if (a == "--visibility-change-factor") o.visibility_change_factor = parse_float(a, value(), 0.0f, 1.0f);
-        else if (a == "--occlusion-decay") o.occlusion_decay = parse_float(a, value(), 0.0f, 1.0f);
+        else if (a == "--history-rise-ratio") {
+            const char* s = value();
+            const float r = parse_float(a, s, 0.0f, 1.0e6f);
+            if (r != 0.0f && r < 1.0f) throw UsageError(a + ": '" + s + "' is neither 0 (off) nor a ratio in [1, 1e6]");
+            o.history_rise_ratio = r;
+        }
         else if (a == "--spatial-lobes") o.spatial_lobes = one_of(a, value(), {"current", "previous"});
         else if (a == "--estimator-cap") o.estimator_cap = parse_float(a, value(), 1.0f, 30.75f);
         else if (a == "--history-cap") o.history_cap = parse_positive(a, value(), 1.0e6f);

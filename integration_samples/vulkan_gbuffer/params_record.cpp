@@ -1,6 +1,6 @@
 // params_record.cpp - see params_record.hpp. One line per field of pdfsim/params.h, in its order.
 // The static_assert catches a size change; PdfsimParams has no reserved slot left (the last one
-// became occlusion_decay), so a new field changes the size and fails it.
+// became history_rise_ratio), so a new field changes the size and fails it.
 #include "params_record.hpp"
 
 namespace vgb {
@@ -39,7 +39,7 @@ nlohmann::json params_json(const pdfsim::PdfsimParams& p) {
     j["temporal_normal_threshold"] = p.temporal_normal_threshold;
     j["temporal_depth_threshold"] = p.temporal_depth_threshold;
     j["visibility_change_factor"] = p.visibility_change_factor;
-    j["occlusion_decay"] = p.occlusion_decay;
+    j["history_rise_ratio"] = p.history_rise_ratio;
     return j;
 }
 

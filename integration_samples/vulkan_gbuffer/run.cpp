@@ -152,7 +152,7 @@ int run(const Options& o) {
     if (o.n0) params.hybrid_count_scale = *o.n0;
     if (o.moving_light_lambda) params.moving_light_lambda = *o.moving_light_lambda;
     if (o.visibility_change_factor) params.visibility_change_factor = *o.visibility_change_factor;
-    if (o.occlusion_decay) params.occlusion_decay = *o.occlusion_decay;
+    if (o.history_rise_ratio) params.history_rise_ratio = *o.history_rise_ratio;
     if (o.estimator_cap) params.estimator_cap = *o.estimator_cap;
     if (o.history_cap) params.history_cap = *o.history_cap;
     if (o.alpha) params.vmf_alpha = *o.alpha;

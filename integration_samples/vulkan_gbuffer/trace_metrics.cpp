@@ -40,7 +40,7 @@ struct MaskSums {
 
 ErrorTrace::ErrorTrace(uint32_t width, uint32_t height)
     : width_(width), height_(height), pixels_(size_t(width) * height), prev_position_(pixels_ * 4, 0.0f), prev_l_(pixels_, 0.0),
-      prev_r_(pixels_, 0.0), last_change_(pixels_, -1) {}
+      prev_r_(pixels_, 0.0), last_change_(pixels_, -1), last_change_rose_(pixels_, 0) {}
 
 TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages& im, double frame_ms) {
     TraceFrameMetrics m;
@@ -61,11 +61,14 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
     // The changed mask: update each pixel's latest change with the pair (frame - 1, frame).
     if (has_prev_)
         for (size_t i = 0; i < pixels_; ++i)
-            if (std::fabs(r[i] - prev_r_[i]) > kTraceChangeFraction * std::max(r[i], prev_r_[i])) last_change_[i] = frame;
+            if (std::fabs(r[i] - prev_r_[i]) > kTraceChangeFraction * std::max(r[i], prev_r_[i])) {
+                last_change_[i] = frame;
+                last_change_rose_[i] = r[i] > prev_r_[i];
+            }
     // Pairs (g - 1, g) with both frames among the last kTraceChangeWindow: g >= frame - window + 2.
     const int64_t change_since = int64_t(frame) - int64_t(kTraceChangeWindow) + 2;
 
-    MaskSums all, contact, glossy, young, changed;
+    MaskSums all, contact, glossy, young, changed, brightened, darkened;
     double flicker_sum = 0.0;
     size_t flicker_pixels = 0;
     for (size_t i = 0; i < pixels_; ++i) {
@@ -79,7 +82,10 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
         if (im.normal[i * 4 + 3] <= kTraceGlossyRoughness) glossy.add(a, ref, d, r[i]);
         const double age = double(im.age[i * 4]);
         if (age <= double(kTraceYoungAge)) young.add(a, ref, d, r[i]);
-        if (last_change_[i] >= 1 && last_change_[i] >= change_since) changed.add(a, ref, d, r[i]);
+        if (last_change_[i] >= 1 && last_change_[i] >= change_since) {
+            changed.add(a, ref, d, r[i]);
+            (last_change_rose_[i] ? brightened : darkened).add(a, ref, d, r[i]);
+        }
         const int bin = std::clamp(int(std::floor(age + 0.5)), 1, int(kTraceAgeBins));
         AgeBin& b = age_[size_t(bin - 1)];
         for (int k = 0; k < 3; ++k) b.smape_sum += smape_term(a[k], ref[k]);
@@ -112,6 +118,12 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
     m.smape_changed = changed.mean_smape();
     m.bias_changed = changed.bias();
     m.changed_pixels = changed.pixels;
+    m.smape_brightened = brightened.mean_smape();
+    m.bias_brightened = brightened.bias();
+    m.brightened_pixels = brightened.pixels;
+    m.smape_darkened = darkened.mean_smape();
+    m.bias_darkened = darkened.bias();
+    m.darkened_pixels = darkened.pixels;
     m.flicker = flicker_pixels ? flicker_sum / double(flicker_pixels) : -1.0;
 
     prev_position_.assign(im.position, im.position + pixels_ * 4);
@@ -133,6 +145,9 @@ nlohmann::json ErrorTrace::to_json(uint32_t reference_samples, uint32_t warmup) 
                           {"smape_young", m.smape_young}, {"young_pixels", m.young_pixels},
                           {"smape_changed", m.smape_changed}, {"bias_changed", m.bias_changed},
                           {"changed_pixels", m.changed_pixels}, {"contact_pixels", m.contact_pixels},
+                          {"smape_brightened", m.smape_brightened}, {"bias_brightened", m.bias_brightened},
+                          {"brightened_pixels", m.brightened_pixels}, {"smape_darkened", m.smape_darkened},
+                          {"bias_darkened", m.bias_darkened}, {"darkened_pixels", m.darkened_pixels},
                           {"glossy_pixels", m.glossy_pixels}, {"surface_pixels", m.surface_pixels},
                           {"frame_ms", m.frame_ms}, {"reference_ms", m.reference_ms},
                           {"reference_cached", m.reference_cached}});

@@ -11,6 +11,8 @@
 //   young            age <= kTraceYoungAge (age: debug plane 2, frame_constants.h)
 //   changed mask     R changed by more than kTraceChangeFraction * max of the two between two
 //                    consecutive frames among the last kTraceChangeWindow frames (f-7 .. f)
+//   brightened /     the changed mask split by the sign of the pixel's latest change: R rose
+//   darkened         (an occluder uncovered it) or fell (an occluder covered it)
 //   flicker          over the pixels static between f-1 and f (|pos_f - pos_f-1| <=
 //                    kTraceStaticPosition * depth_f and |R_f - R_f-1| <= kTraceStaticReference *
 //                    max of the two): mean of 2|L_f - L_f-1| / (L_f + L_f-1), 0 where both are 0
@@ -54,7 +56,8 @@ struct TraceFrameMetrics {
     double smape = 0, relmse = 0, bias = 0;
     double smape_contact = -1, bias_contact = -1, smape_glossy = -1, bias_glossy = -1;
     double flicker = -1, smape_young = -1, smape_changed = -1, bias_changed = -1;
-    size_t young_pixels = 0, changed_pixels = 0, contact_pixels = 0, glossy_pixels = 0, surface_pixels = 0;
+    double smape_brightened = -1, bias_brightened = -1, smape_darkened = -1, bias_darkened = -1;
+    size_t young_pixels = 0, changed_pixels = 0, brightened_pixels = 0, darkened_pixels = 0, contact_pixels = 0, glossy_pixels = 0, surface_pixels = 0;
     double frame_ms = 0;       // GPU ms of the ReSTIR frame (sum of its passes; 0 without timestamps)
     double reference_ms = 0;   // GPU ms of this frame's reference (0 when read from the cache)
     bool reference_cached = false;
@@ -79,6 +82,7 @@ private:
     std::vector<float> prev_position_;      // float4 per pixel, as plane 0
     std::vector<double> prev_l_, prev_r_;   // luminances of the previous frame
     std::vector<int64_t> last_change_;      // latest frame g whose pair (g-1, g) changed by > 25 %, -1: none
+    std::vector<char> last_change_rose_;    // that change made R brighter (1) or darker (0)
     struct AgeBin {
         double smape_sum = 0, diff_sum = 0, ref_sum = 0;  // smape: sum over channels; diff: L - R
         size_t pixels = 0;

@@ -163,7 +163,7 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
     const nlohmann::json ra = run_trace(a, "--seed 5");
     const nlohmann::json rb = run_trace(b, "--seed 6 --validate --hybrid-count reservoir --n0 7 --moving-light-lambda 0 --estimator-cap 2 "
                                            "--history-cap 5 --alpha 40 --beta 12 --acceptance hard --estimator-sample independent "
-                                           "--occlusion-decay 0.5");
+                                           "--history-rise-ratio 1.5");
     // Both references rendered (no cache), with other seeds and other knobs: identical.
     CHECK(ra["trace"]["reference_cache_hits"] == 0);
     CHECK(rb["trace"]["reference_cache_hits"] == 0);
@@ -210,7 +210,7 @@ TEST_CASE("sample_vulkan: the trace reference ignores --seed and the variant kno
     CHECK(p["vmf_beta"] == 12.0);
     CHECK(p["acceptance"] == 1);        // PDFSIM_ACCEPTANCE_HARD
     CHECK(p["estimator_sample"] == 1);  // PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT
-    CHECK(p["occlusion_decay"] == 0.5);
+    CHECK(p["history_rise_ratio"] == 1.5);
     const nlohmann::json& d = ra["params"];
     CHECK(d["hybrid_count"] == 0);
     CHECK(d["hybrid_count_scale"] == 4.0);

@@ -76,6 +76,11 @@ TEST_CASE("sample_vulkan: trace metrics on hand-made strips (smape, bias, masks,
     CHECK(m1.flicker == Approx((1.0 + 0.0) / 2.0));
     CHECK(m1.changed_pixels == 1);
     CHECK(m1.smape_changed == 0.0);
+    CHECK(m1.darkened_pixels == 1);  // pixel 0's reference fell
+    CHECK(m1.smape_darkened == 0.0);
+    CHECK(m1.brightened_pixels == 0);
+    CHECK(m1.smape_brightened == -1.0);
+    CHECK(m1.bias_brightened == -1.0);
     CHECK(m1.contact_pixels == 1);
     CHECK(m1.bias_contact == 0.0);
     // A moved primary hit is not static: move pixel 2 by 2e-3 x its depth, and no pixel is left.
@@ -85,6 +90,12 @@ TEST_CASE("sample_vulkan: trace metrics on hand-made strips (smape, bias, masks,
     vgb::TraceFrameMetrics m2 = trace.add_frame(2, s.images(), 3.5);
     CHECK(m2.flicker == -1.0);
     CHECK(m2.changed_pixels == 2);
+    // Both latest changes made R brighter (pixel 0's earlier fall no longer counts): bias over
+    // them sum(L - R) / sum(R) = ((0.2 - 0.3) + (1 - 2)) / (0.3 + 2).
+    CHECK(m2.brightened_pixels == 2);
+    CHECK(m2.darkened_pixels == 0);
+    CHECK(m2.bias_darkened == -1.0);
+    CHECK(m2.bias_brightened == Approx((-0.1 - 1.0) / 2.3));
     // The window: pixel 0 last changed at frame 2 and pixel 1 at frame 2; with nothing changing
     // any more they stay "changed" while the pair (1, 2) is among the last 8 frames, i.e. up to
     // frame 2 + 6 = 8, and are out at frame 9.

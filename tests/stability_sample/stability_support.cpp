@@ -74,6 +74,10 @@ Run run(const std::string& scene, const std::string& variant, int frames, uint32
         x.smape_young = number(f, "smape_young");
         x.smape_changed = number(f, "smape_changed");
         x.bias_changed = number(f, "bias_changed");
+        x.smape_brightened = number(f, "smape_brightened");
+        x.smape_darkened = number(f, "smape_darkened");
+        x.brightened_pixels = f.at("brightened_pixels").get<long>();
+        x.darkened_pixels = f.at("darkened_pixels").get<long>();
         x.young_pixels = f.at("young_pixels").get<long>();
         x.changed_pixels = f.at("changed_pixels").get<long>();
         x.contact_pixels = f.at("contact_pixels").get<long>();

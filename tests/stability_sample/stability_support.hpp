@@ -28,6 +28,8 @@ struct Frame {
     double smape = 0, bias = 0;
     double smape_contact = -1, bias_contact = -1, smape_glossy = -1, bias_glossy = -1;
     double smape_young = -1, smape_changed = -1, bias_changed = -1;
+    double smape_brightened = -1, smape_darkened = -1;  // the changed pixels split by their latest change's sign
+    long brightened_pixels = 0, darkened_pixels = 0;
     long young_pixels = 0, changed_pixels = 0, contact_pixels = 0, glossy_pixels = 0, surface_pixels = 0;
 };
 

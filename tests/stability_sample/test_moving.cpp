@@ -2,21 +2,21 @@
 // times are frame indices; static before the motion). Variants: geometric, the hybrid as shipped
 // (lobe count, N0 = 4, temporal history cap 4), the talk's hybrid (reservoir M, --hybrid-count
 // reservoir, N0 = 20, RTXDI's history cap of 20), the previous default (lobe count, N0 = 20,
-// history cap 20) and, for the occluder, the similarity alone and the default with the
-// visibility-change reduction (--visibility-change-factor 0); kSeeds seeds each; margins are the
-// seeds' standard errors or the issue's 2 %.
+// history cap 20) and, for the occluder, the similarity alone, the default without the history
+// rise (--history-rise-ratio 0) and with the visibility-change reduction (--visibility-change-factor
+// 0); kSeeds seeds each; margins are the seeds' standard errors or the issue's 2 %.
 //  - moving occluder (scenes/occluder_slide.json, the box slides in frames 16..40): SMAPE over
 //    the pixels whose reference changed in the last 8 frames (the trace's changed mask), pixel-
 //    weighted over frames 16..27. The issue: "no pdfsim mode worse than geometric", read as the
 //    mean over the seeds of (mode - geometric) <= 2 standard errors of that mean, each mode
-//    against geometric with the same history cap (a shorter cap helps geometric here too). It
-//    holds, and is asserted, for the default with the occlusion decay at 0.5 (--occlusion-decay
-//    0.5, no ray; measured 2026-12-23: -0.007 +- 0.001; off by default because it costs the static
-//    and the study's moving scenes more than it gains, docs/results.md). For the other modes it is
-//    reported as a KNOWN FAILURE (CHECK_NOFAIL): the default +0.018, with the visibility-change
-//    reduction +0.007 +- 0.003 at 1.02 rays per pixel, the similarity alone +0.024, the previous
-//    default +0.009, the talk's +0.047. Asserted, at the issue's disocclusion margin: the default
-//    with either fix, and the previous default, are at most 0.02 SMAPE worse than geometric.
+//    against geometric with the same history cap (a shorter cap helps geometric here too) and the
+//    same history rise (which geometric uses too). Asserted for the default (history rise ratio
+//    2, no ray); without the rise (--history-rise-ratio 0, the talk's temporal merge) the hybrid
+//    lags geometric on the pixels an occluder uncovers (docs/math.md s.7): reported as a KNOWN
+//    FAILURE (CHECK_NOFAIL), as are the similarity alone and the talk's and the previous
+//    defaults' hybrids. Asserted, at the issue's disocclusion margin: the default without the
+//    rise, with the visibility-change reduction, and the previous default, are at most 0.02 SMAPE
+//    worse than geometric. Measured numbers: docs/results.md "Stability where the methods fail".
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
@@ -79,27 +79,37 @@ TEST_CASE("stability_sample: moving occluder - no pdfsim mode is worse than geom
     const Mode variants[] = {
         {"geometric", "--method geometric", 0, false, false},
         {"geometric h20", "--method geometric --history-cap 20", 1, false, false},
+        {"geometric rise 0", "--method geometric --history-rise-ratio 0", 2, false, false},
         {"pdfsim (similarity alone)", "--method pdfsim", 0, false, false},
-        {"hybrid lobe N0=4 h4 (default)", "--method hybrid", 0, false, false},
+        {"hybrid lobe N0=4 h4 (default)", "--method hybrid", 0, false, true},
+        {"default, rise 0", "--method hybrid --history-rise-ratio 0", 2, true, false},
         {"default, visibility change 0", "--method hybrid --visibility-change-factor 0", 0, true, false},
-        {"default, occlusion decay 0.5", "--method hybrid --occlusion-decay 0.5", 0, true, true},
         {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20", 1, false, false},
         {"hybrid lobe N0=20 h20 (before)", "--method hybrid --n0 20 --history-cap 20", 1, true, false},
     };
-    std::vector<std::vector<double>> changed;
+    std::vector<std::vector<double>> changed, brightened, darkened;
     long pixels = 0;
-    for (const Mode& v : variants)
-        changed.push_back(per_seed("occluder_slide.json", v.args, 28, [&](const Run& r) {
+    for (const Mode& v : variants) {
+        std::vector<double> c, b, d;
+        for (uint32_t seed : kSeeds) {
+            const Run r = run_traced("occluder_slide.json", v.args, 28, seed);
             pixels = 0;
             for (const Frame& f : r.frames)
                 if (f.frame >= 16) pixels += f.changed_pixels;
-            return masked_mean(r, &Frame::smape_changed, &Frame::changed_pixels, 16, 27);
-        }));
+            c.push_back(masked_mean(r, &Frame::smape_changed, &Frame::changed_pixels, 16, 27));
+            b.push_back(masked_mean(r, &Frame::smape_brightened, &Frame::brightened_pixels, 16, 27));
+            d.push_back(masked_mean(r, &Frame::smape_darkened, &Frame::darkened_pixels, 16, 27));
+        }
+        changed.push_back(c);
+        brightened.push_back(b);
+        darkened.push_back(d);
+    }
     std::printf("moving occluder: changed pixels, summed over frames 16..27: %ld\n", pixels);
     REQUIRE(pixels > 2000);  // the slide changes visibility (about 100+ pixels a frame)
     for (size_t i = 0; i < std::size(variants); ++i)
-        std::printf("moving occluder %-28s smape_changed %s\n", variants[i].name, describe(changed[i]).c_str());
-    for (size_t i = 2; i < std::size(variants); ++i) {
+        std::printf("moving occluder %-28s smape_changed %s (brightened %s, darkened %s)\n", variants[i].name,
+                    describe(changed[i]).c_str(), describe(brightened[i]).c_str(), describe(darkened[i]).c_str());
+    for (size_t i = 3; i < std::size(variants); ++i) {
         const std::vector<double> d = minus(changed[i], changed[variants[i].base]);
         const bool holds = mean(d) <= 2.0 * standard_error(d);
         std::printf("moving occluder %-28s minus %s %s%s\n", variants[i].name, variants[variants[i].base].name,
