@@ -36,7 +36,8 @@ struct Options
     std::uint32_t seeds = 2;
     int quadrature = 48;
     // Overrides of the SDK defaults (negative: keep the default).
-    double beta = -1.0, alpha = -1.0, hybrid_scale = -1.0, radius = -1.0, history_cap = -1.0;
+    double beta = -1.0, alpha = -1.0, hybrid_scale = -1.0, radius = -1.0, history_cap = -1.0,
+           history_rise = -1.0;
     int estimator = -1;        // PDFSIM_ESTIMATOR_SAMPLE_*
     int visibility_reuse = 1;  // 0: off
     pdfsim::pdfsim_uint bias_correction = pdfsim::PDFSIM_BIAS_CORRECTION_OFF;
@@ -65,6 +66,8 @@ void print_usage(std::FILE* f)
                  "  --alpha X           vMF smoothing sharpness (SDK default 100; 0 = off)\n"
                  "  --hybrid-scale X    hybrid count scale N0 (SDK default 4)\n"
                  "  --history-cap X     temporal M cap in units of the current M, 0..1e4 (SDK default 4; RTXDI's 20)\n"
+                 "  --history-rise-ratio X  history rise ratio r: 0 (off, the talk's merge) or 1..1e4 (SDK default 2;\n"
+                 "                      r >= the history cap changes nothing)\n"
                  "  --radius X          spatial radius in pixels (default size / 8)\n"
                  "  --estimator S       shared or independent (SDK default shared)\n"
                  "  --no-visibility-reuse  do not shadow-test the initial sample\n"
@@ -167,6 +170,7 @@ Options parse(int argc, char** argv)
         else if (a == "--alpha") o.alpha = parse_double(a, value(), 0.0, 1e6);
         else if (a == "--hybrid-scale") o.hybrid_scale = parse_double(a, value(), 0.0, 1e4);
         else if (a == "--history-cap") o.history_cap = parse_double(a, value(), 0.0, 1e4);
+        else if (a == "--history-rise-ratio") o.history_rise = parse_double(a, value(), 0.0, 1e4);
         else if (a == "--radius") o.radius = parse_double(a, value(), 1.0, 4096.0);
         else if (a == "--estimator")
         {
@@ -403,6 +407,7 @@ int main(int argc, char** argv)
     if (opt.alpha >= 0.0) base.vmf_alpha = float(opt.alpha);
     if (opt.hybrid_scale >= 0.0) base.hybrid_count_scale = float(opt.hybrid_scale);
     if (opt.history_cap >= 0.0) base.history_cap = float(opt.history_cap);
+    if (opt.history_rise >= 0.0) base.history_rise_ratio = float(opt.history_rise);
     if (opt.radius >= 0.0) base.spatial_radius = float(opt.radius);
     if (opt.estimator >= 0) base.estimator_sample = pdfsim::pdfsim_uint(opt.estimator);
     base.viewport_width = base.viewport_height = pdfsim::pdfsim_uint(opt.size);  // run_frames sets it per frame too
@@ -421,12 +426,12 @@ int main(int argc, char** argv)
                 opt.size, opt.size, opt.frames, opt.seeds, normalization_name(base.normalization), base.visibility_reuse ? "on" : "off",
                 base.bias_correction == pdfsim::PDFSIM_BIAS_CORRECTION_RAY_TRACED ? "ray_traced" : "off");
     std::printf("params: candidates %u, spatial %u x radius %.1f px, alpha %g, beta %g, hybrid N0 %g (count %s), "
-                "estimator %s, history cap %g\n",
+                "estimator %s, history cap %g, history rise ratio %g\n",
                 base.initial_candidates, base.spatial_samples, double(base.spatial_radius), double(base.vmf_alpha),
                 double(base.vmf_beta), double(base.hybrid_count_scale),
                 base.hybrid_count == pdfsim::PDFSIM_HYBRID_COUNT_LOBE ? "lobe" : "reservoir",
                 base.estimator_sample == pdfsim::PDFSIM_ESTIMATOR_SAMPLE_SHARED ? "shared" : "independent",
-                double(base.history_cap));
+                double(base.history_cap), double(base.history_rise_ratio));
     std::printf("reference: %dx%d quadrature per light, %.2f s; %zu pixels, %zu contact-shadow pixels\n", opt.quadrature,
                 opt.quadrature, t_ref, ref.all_count, ref.contact_count);
     std::printf("metrics: per-frame errors averaged over frames %u..%u and seeds; rel = sum|e-r|/sum r, "

@@ -11,12 +11,13 @@
 //    mean over the seeds of (mode - geometric) <= 2 standard errors of that mean, each mode
 //    against geometric with the same history cap (a shorter cap helps geometric here too) and the
 //    same history rise (which geometric uses too). Asserted for the default (history rise ratio
-//    2, no ray); without the rise (--history-rise-ratio 0, the talk's temporal merge) the hybrid
-//    lags geometric on the pixels an occluder uncovers (docs/math.md s.7): reported as a KNOWN
-//    FAILURE (CHECK_NOFAIL), as are the similarity alone and the talk's and the previous
-//    defaults' hybrids. Asserted, at the disocclusion margin: the default without the
-//    rise, with the visibility-change reduction, and the previous default, are at most 0.02 SMAPE
-//    worse than geometric. Measured numbers: docs/results.md "Stability where the methods fail".
+//    2, no ray; measured 2026-12-24: -0.0005 +- 0.0012, 4 seeds +0.0001 +- 0.0007). The others
+//    are reported (CHECK_NOFAIL): without the rise (--history-rise-ratio 0, the talk's temporal
+//    merge) the hybrid lags geometric on the pixels an occluder uncovers (+0.018, docs/math.md
+//    s.7), as do the talk's (+0.015) and the previous defaults' (+0.007) hybrids: KNOWN FAILURES;
+//    the similarity alone (+0.001) and the visibility-change reduction (-0.001) hold. Asserted,
+//    at the disocclusion margin: the default without the rise, with the visibility-
+//    change reduction, and the previous default, are at most 0.02 SMAPE worse than geometric.
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
