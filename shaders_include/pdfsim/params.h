@@ -135,9 +135,10 @@ struct PdfsimParams
                                     // (a tighter history_cap). A pixel an occluder just uncovered holds a history
                                     // its occluded frames darkened (visibility reuse gives them W = 0); the cap lets
                                     // its visible samples replace it within a few frames instead of about
-                                    // history_cap. No ray. Values below 1 or not finite turn it off; the unbiased
-                                    // modes (pairwise, bias correction) ignore it. Measured on the sample,
-                                    // docs/math.md s.7 "History rise" [chosen here]
+                                    // history_cap. No ray; no effect at r >= history_cap. Values below 1 or not
+                                    // finite turn it off; the unbiased modes (pairwise, bias correction) ignore
+                                    // it. Its cost: some brightening of static penumbrae. Measured on the sample
+                                    // and the CPU scene, docs/math.md s.7 "History rise" and s.10 [chosen here]
 };
 
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
