@@ -9,7 +9,9 @@
 // from frame 7), on kSeeds seeds:
 //  - geometric's mean is below 0 by more than 3 standard errors (it darkens);
 //  - the hybrid's mean minus geometric's, per seed, is above 0 by more than 3 standard errors of
-//    that difference (it darkens less), for the hybrid as shipped;
+//    that difference (it darkens less: with the history rise on, the default, it is slightly
+//    bright instead; measured 2026-12-24: hybrid +0.0031, geometric -0.0057), for the hybrid as
+//    shipped;
 //  - the talk's hybrid is measured next to them (one seed).
 // (tests/sample_vulkan left this out: one frame's image per seed had a 5 % noise in the shadow
 // pixels' mean; the mean over 12 frames per seed is far steadier: see the printed errors.)

@@ -22,14 +22,14 @@
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
 //    errors of the per-seed difference, for the default and the previous default. For the talk's
-//    M-driven hybrid (N0 = 20, history cap 20) the reduction makes it worse (measured +0.086: the
+//    M-driven hybrid (N0 = 20, history cap 20) the reduction makes it worse (measured 2026-12-24: +0.049; the
 //    shortened lobe is young and sharp but no longer hands the pixel to the geometric test, which
 //    only M drives there): KNOWN FAILURE, reported.
 //  - camera over glossy surfaces (scenes/glossy_pan.json, the camera pans in frames 28..43): the
 //    lag = glossy-pixel SMAPE during the pan (frames 32..43) minus before it (frames 20..27),
 //    measured; bounded: during the pan the hybrid's glossy SMAPE is at most geometric's + 0.02.
-//    Its lag itself is larger than geometric's (it has more to lose; measured: the default 0.066
-//    against 0.029, the talk's 0.135): reported, "lag <= geometric's lag + 0.02" is a KNOWN
+//    Its lag itself is larger than geometric's (it has more to lose; measured 2026-12-24: the
+//    default 0.048 against 0.020, the talk's 0.071): reported, "lag <= geometric's lag + 0.02" is a KNOWN
 //    FAILURE (CHECK_NOFAIL).
 #include "stability_support.hpp"
 
