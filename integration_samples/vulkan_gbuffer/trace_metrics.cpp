@@ -185,6 +185,8 @@ nlohmann::json ErrorTrace::to_json(uint32_t reference_samples, uint32_t warmup) 
         {"bias_contact", "contact_pixels"}, {"smape_glossy", "glossy_pixels"}, {"bias_glossy", "glossy_pixels"},
         {"flicker", nullptr}, {"smape_young", "young_pixels"}, {"young_pixels", nullptr},
         {"smape_changed", "changed_pixels"}, {"bias_changed", "changed_pixels"}, {"changed_pixels", nullptr},
+        {"smape_brightened", "brightened_pixels"}, {"bias_brightened", "brightened_pixels"}, {"brightened_pixels", nullptr},
+        {"smape_darkened", "darkened_pixels"}, {"bias_darkened", "darkened_pixels"}, {"darkened_pixels", nullptr},
         {"contact_pixels", nullptr}, {"glossy_pixels", nullptr}, {"surface_pixels", nullptr}, {"frame_ms", nullptr},
         {"reference_ms", nullptr}};
     for (const auto& [name, count] : fields) s[name] = mean_of(name, count);

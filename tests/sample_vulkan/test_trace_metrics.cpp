@@ -120,6 +120,17 @@ TEST_CASE("sample_vulkan: trace metrics on hand-made strips (smape, bias, masks,
     CHECK(j["summary"]["flicker"] == 0.0);
     CHECK(j["summary"]["frame_ms"].get<double>() == Approx((3.5 + 7 * 1.0) / 8.0));
     CHECK(j["summary"]["frames_averaged"] == 8);
+    // The changed pixels' split reaches the JSON: frame 1 darkened pixel 0, frame 2 brightened
+    // both; from frame 2 on no latest change is a fall, so the summary's darkened mask is empty
+    // in every averaged frame (-1) and the brightened one is not.
+    CHECK(j["frames"][1]["darkened_pixels"] == 1);
+    CHECK(j["frames"][1]["brightened_pixels"] == 0);
+    CHECK(j["frames"][2]["brightened_pixels"] == 2);
+    CHECK(j["frames"][2]["bias_brightened"].get<double>() == Approx((-0.1 - 1.0) / 2.3));
+    CHECK(j["summary"]["darkened_pixels"].get<double>() == 0.0);
+    CHECK(j["summary"]["smape_darkened"].get<double>() == -1.0);
+    CHECK(j["summary"]["brightened_pixels"].get<double>() > 0.0);
+    CHECK(j["summary"]["bias_brightened"].get<double>() == Approx((-0.1 - 1.0) / 2.3));
     // recover_frames: steady = mean smape of the last max(1, 10 / 4) = 2 frames; frames 2 .. 9
     // are the same images, so frame 2 is the first within 10 % (frames 0 and 1 are further off).
     const double steady = j["frames"][9]["smape"].get<double>();

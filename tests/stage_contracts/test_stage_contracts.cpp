@@ -525,10 +525,12 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
 // Cases: r 2 with history W 0.4 (rises: M_h 2, M 3, W 0.6), 0.6 (no: M 5, W 0.68), 0 (occluded
 // every frame: M 3, W 1/3); r 1 with W 0.9 (M_h 1: M 2, W 0.95); r 0 (off: M 5, W 0.52); this
 // frame's sample occluded (W 0: never rises, M 5); no visibility reuse or bias correction on
-// (never rises: M 5). The pairwise normalizations (unbiased, so they ignore the rule) must give
+// (never rises: M 5); history W 0.5 (1 = r x 0.5: the comparison is strict, no rise); current M 2
+// and 0.5 (the caps scale with max(current M, 1)). The pairwise normalizations (unbiased, so they ignore the rule) must give
 // the same reservoir with r 2 as with r 0. Mutations caught: the rule dropped (M 5 where 3 is
-// expected), the comparison reversed (W 0.6 rises), the cap at r x the history's M (M 5), applied
-// in an unbiased mode or without visibility reuse (M 3).
+// expected), the comparison reversed (W 0.6 rises), >= for > (W 0.5 rises), the cap at r alone or
+// at r x the current M without max(., 1) (current M 2 or 0.5 differ), at r x the history's M (M 5),
+// applied in an unbiased mode or without visibility reuse (M 3).
 // ---------------------------------------------------------------------------------------------
 TEST_CASE("stage contracts: the history rise caps a darker history's M where this frame's sample is brighter", "[stages][cpu]")
 {
@@ -539,6 +541,7 @@ TEST_CASE("stage contracts: the history rise caps a darker history's M where thi
         float rise, history_w, current_w;
         pdfsim_uint visibility_reuse, bias_correction;
         double expect_m, expect_w;  // expect_w < 0: not checked (the bias correction's 1/Z decides it)
+        float current_m = 1.0f;
     };
     const Case cases[] = {
         {"r 2, history W 0.4", 2.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 3.0, 0.6},
@@ -549,6 +552,11 @@ TEST_CASE("stage contracts: the history rise caps a darker history's M where thi
         {"r 2, current sample occluded", 2.0f, 0.4f, 0.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, 0.4 * 4.0 / 5.0},
         {"r 2, no visibility reuse", 2.0f, 0.4f, 1.0f, 0u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, (1.0 + 0.4 * 4.0) / 5.0},
         {"r 2, bias correction ray traced", 2.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_RAY_TRACED, 5.0, -1.0},
+        {"r 2, history W 0.5 (equal: no rise)", 2.0f, 0.5f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 5.0, (1.0 + 0.5 * 4.0) / 5.0},
+        // Current M 2: history cap 8 keeps M_h 5; 2 x 1 > 2 x 0.4 rises to r x 2 = 4: M 6, W (2 + 1.6) / 6.
+        {"r 2, current M 2", 2.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 6.0, 0.6, 2.0f},
+        // Current M 0.5: both caps use max(M, 1): history cap 4, rise r x 1 = 2: M 2.5, W (0.5 + 0.8) / 2.5.
+        {"r 2, current M 0.5", 2.0f, 0.4f, 1.0f, 1u, PDFSIM_BIAS_CORRECTION_OFF, 2.5, 0.52, 0.5f},
     };
     auto merge = [](const Case& c, pdfsim_uint norm, float rise) {
         state().visible = true;
@@ -560,6 +568,7 @@ TEST_CASE("stage contracts: the history rise caps a darker history's M where thi
         p.bias_correction = c.bias_correction;
         MergeFixture fx = merge_fixture(c.history_w);
         fx.current.W = c.current_w;
+        fx.current.M = c.current_m;
         return pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input, pdfsim_uint2(4u, 4u), p);
     };
     for (const Case& c : cases)
