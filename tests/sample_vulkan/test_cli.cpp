@@ -39,6 +39,10 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--estimator-cap 0.5", "--estimator-cap"},
         {"--estimator-cap 31", "--estimator-cap"},
         {"--history-cap 0", "--history-cap"},
+        {"--history-rise-ratio 0.5", "--history-rise-ratio"},
+        {"--history-rise-ratio -1", "--history-rise-ratio"},
+        {"--history-rise-ratio nan", "--history-rise-ratio"},
+        {"--history-rise-ratio 2e6", "--history-rise-ratio"},
         {"--alpha x", "--alpha"},
         {"--alpha -1", "--alpha"},
         {"--beta -0.5", "--beta"},
@@ -63,7 +67,7 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
     RunResult help = run_sample("--help");
     CHECK(help.status == 0);
     CHECK(help.output.find("--rpp") != std::string::npos);
-    for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--alpha", "--beta",
+    for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--history-rise-ratio", "--alpha", "--beta",
                             "--acceptance", "--estimator-sample", "--trace-reference", "--reference-cache"}) {
         INFO("--help lists " << opt);
         CHECK(help.output.find(opt) != std::string::npos);
