@@ -10,7 +10,7 @@
   - the built-in contact scene at the study's settings (128x72, 32 frames, 16 of warm-up,
     --trace-reference 512, seed 1): SMAPE, contact-shadow SMAPE and flicker.
 
-Usage: scripts/measure_history_grid.py SAMPLE_EXE OUT_DIR [--caps 3,4,5,10,20] [--n0 2,4,8,20]
+Usage: scripts/measure_history_grid.py SAMPLE_EXE OUT_DIR [--caps 3,4,5,10,20] [--n0 1,2,4,8,20]
 (VK_DRIVER_FILES is set to lavapipe unless already set). Prints one row per (cap, method, N0) and
 writes OUT_DIR/grid.json. About 10 s per row on 2 cores.
 """
@@ -30,7 +30,7 @@ def main():
     ap.add_argument("exe")
     ap.add_argument("out")
     ap.add_argument("--caps", default="3,4,5,10,20")
-    ap.add_argument("--n0", default="2,4,8,20")
+    ap.add_argument("--n0", default="1,2,4,8,20")
     a = ap.parse_args()
     os.environ.setdefault("VK_DRIVER_FILES", "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
     small, seeds = (96, 64), (1, 2)
