@@ -30,10 +30,17 @@ EXTRA = ["variant", "normalization", "bias_correction", "neighbors", "vpls", "wa
          "smape_glossy", "bias_glossy", "smape_young", "smape_changed", "bias_changed", "rpp_traced",
          "load1", "others_cores", "seconds", "config"]
 COLUMNS = REQUIRED + EXTRA
+# The timing part's paired spatial-pass timing (the sample's record "paired_spatial"), pooled over
+# the repeats: spatial_ratio_paired = geometric mean of the per-pair ratios method / geometric, with
+# a normal-approximation 95 % interval (_lo, _hi) over all pairs; its _repeat_sd = the spread of the
+# repeats' own ratios (a repeat is a separate process); frame_ratio_paired = F / (F - d) with F the
+# row's ms_frame and d the mean paired difference in ms (the frame with geometric's spatial pass).
+PAIRED_COLUMNS = ["paired_pairs", "spatial_ratio_paired", "spatial_ratio_paired_lo", "spatial_ratio_paired_hi",
+                  "spatial_ratio_paired_repeat_sd", "frame_ratio_paired"]
 SCALING_COLUMNS = ["part", "scene", "method", "rpp", "width", "height", "pixels", "neighbors", "vpls", "frames", "seeds",
                    "device", "ms_frame", "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min"] + \
                   ["ms_" + p for p in sweep_plan.PASSES] + ["ms_%s_min" % p for p in sweep_plan.PASSES] + \
-                  ["rpp_traced", "load1", "others_cores", "config"]
+                  PAIRED_COLUMNS + ["rpp_traced", "load1", "others_cores", "config"]
 
 # Mask-restricted fields and the pixel count that says whether the mask was empty that frame.
 MASKED = {"smape_contact": "contact_pixels", "bias_contact": "contact_pixels", "smape_glossy": "glossy_pixels",
@@ -126,6 +133,28 @@ def _sd(xs):
     return statistics.stdev(xs) if len(xs) > 1 else None
 
 
+def _paired_fields(records, ms_frame):
+    logs, diffs, per_repeat = [], [], []
+    for rec in records:
+        p = rec.get("paired_spatial") or {}
+        a, b = p.get("ms") or [], p.get("baseline_ms") or []
+        mine = [math.log(x / y) for x, y in zip(a, b) if x and y and x > 0 and y > 0]
+        diffs += [x - y for x, y in zip(a, b) if x is not None and y is not None]
+        logs += mine
+        if mine:
+            per_repeat.append(math.exp(sum(mine) / len(mine)))
+    row = {k: None for k in PAIRED_COLUMNS}
+    if len(logs) < 2:
+        return row
+    m = sum(logs) / len(logs)
+    se = statistics.stdev(logs) / math.sqrt(len(logs))
+    d = sum(diffs) / len(diffs)
+    row.update(paired_pairs=len(logs), spatial_ratio_paired=math.exp(m), spatial_ratio_paired_lo=math.exp(m - 1.96 * se),
+               spatial_ratio_paired_hi=math.exp(m + 1.96 * se), spatial_ratio_paired_repeat_sd=_sd(per_repeat),
+               frame_ratio_paired=ms_frame / (ms_frame - d) if ms_frame and ms_frame - d > 0 else None)
+    return row
+
+
 def _timing_fields(records):
     row = {}
     frame, seed_medians = _pooled_ms(records)
@@ -138,6 +167,7 @@ def _timing_fields(records):
         vals = _pooled_ms(records, p)[0]
         row["ms_" + p] = _quantile(vals, 0.5)
         row["ms_%s_min" % p] = min(vals) if vals else None
+    row.update(_paired_fields(records, row["ms_frame"]))
     row["rpp_traced"] = _mean(float(r.get("rpp_traced", 0.0)) for r in records)
     row["device"] = ";".join(sorted({str(r.get("device", "?")) for r in records}))
     row["load1"] = _mean((r.get("sweep") or {}).get("loadavg", [None])[0] for r in records)

@@ -6,7 +6,10 @@ A run is one sample invocation: a configuration (everything but the seed) at one
 cross product of lists; a mode is a list of groups plus a timing part and a scaling part (both
 timings only, no trace). The timing part repeats geometric, pdfsim and hybrid at equal rpp in an
 interleaved order (repeat, rpp, method), so that a change of the machine's load over the sweep
-falls on every method alike: the frame-time ratios are read from it.
+falls on every method alike: the frame-time ratios are read from it. Each timing run also times
+its spatial pass against the geometric heuristic's on the same inputs, interleaved in one
+submission (`paired` pairs, the sample's --paired-spatial-timing): the heuristics differ only in
+that pass, so this paired ratio resolves what the separate runs' frame times cannot on a shared CPU.
 """
 import hashlib
 import itertools
@@ -68,7 +71,7 @@ def _modes():
         scaling=dict(scene="contact", methods=["hybrid"], frames=3, warmup=1, vpls=4096,
                      sizes=[(32, 24), (64, 48)], neighbors=[1, 2], vpl_counts=[4096], base=(64, 48)),
         timing=dict(scene="contact", methods=["geometric", "hybrid"], rpps=[1.0], repeats=2, frames=4, warmup=1,
-                    vpls=4096))
+                    vpls=4096, paired=4))
     quick = dict(
         width=96, height=54, frames=12, warmup=2, seeds=[1], trace=128, vpls=None,
         groups=[
@@ -82,7 +85,7 @@ def _modes():
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
                      sizes=[(48, 27), (96, 54), (192, 108)], neighbors=[1, 2, 4, 8],
                      vpl_counts=[1000, 100000, 1000000], base=(96, 54)),
-        timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None))
+        timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None, paired=10))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
     # the talk's and the previous default's N0 = 20 need about 20 frames to lean on the PDF similarity.
     study = dict(
@@ -102,7 +105,8 @@ def _modes():
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbors=list(range(1, 9)),
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(160, 90)),
-        timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None))
+        timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
+                    paired=40))
     # The whole cross product the issue names; hours on lavapipe (see --dry-run), minutes on a GPU.
     full = dict(
         width=160, height=90, frames=32, warmup=4, seeds=[1, 2, 3], trace=1024, vpls=None,
@@ -115,7 +119,7 @@ def _modes():
                      sizes=[(320, 180), (640, 360), (1280, 720)], neighbors=list(range(1, 9)),
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(640, 360)),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
-                    warmup=16, vpls=None))
+                    warmup=16, vpls=None, paired=60))
     return dict(tiny=tiny, quick=quick, study=study, full=full)
 
 
@@ -175,7 +179,8 @@ def _timing_runs(spec, methods):
             continue
         out.append(dict(part="timing", scene=t["scene"], method=method, variant="default", visibility="reuse", rpp=rpp,
                         normalization="inv_m", bias_correction="off", neighbors=4, vpls=t["vpls"], width=spec["width"],
-                        height=spec["height"], frames=t["frames"], warmup=t["warmup"], trace=0, seed=rep_seed))
+                        height=spec["height"], frames=t["frames"], warmup=t["warmup"], trace=0, seed=rep_seed,
+                        paired=t["paired"]))
     return out
 
 
@@ -213,6 +218,8 @@ def sample_args(run, reference_cache):
         a += ["--vpls", str(run["vpls"])]
     if run["trace"]:
         a += ["--trace-reference", str(run["trace"]), "--reference-cache", reference_cache]
+    if run.get("paired"):
+        a += ["--paired-spatial-timing", str(run["paired"])]
     return a + VARIANTS[run["variant"]][0]
 
 

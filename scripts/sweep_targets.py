@@ -56,8 +56,19 @@ def frame_time(rows, trows=()):
                                     spatial=_ratio(x["ms_spatial"], g["ms_spatial"]), ms=x["ms_frame"],
                                     frame_min=_ratio(x.get("ms_frame_min"), g.get("ms_frame_min")),
                                     ms_geo=g["ms_frame"], repeats=x.get("seeds"), sd=x.get("ms_frame_seed_sd"),
-                                    source="timing part" if trows else "main part"))
+                                    source="timing part" if trows else "main part",
+                                    paired_frame=x.get("frame_ratio_paired"),
+                                    paired_spatial=(x.get("spatial_ratio_paired"), x.get("spatial_ratio_paired_lo"),
+                                                    x.get("spatial_ratio_paired_hi")),
+                                    paired_pairs=x.get("paired_pairs"),
+                                    null_check=(g.get("spatial_ratio_paired"), g.get("spatial_ratio_paired_lo"),
+                                                g.get("spatial_ratio_paired_hi"))))
     return out
+
+
+def _interval(t):
+    v, lo, hi = t
+    return "-" if v is None else "%.3f [%.3f, %.3f]" % (v, lo, hi)
 
 
 def contact_quality(rows):
@@ -169,15 +180,25 @@ def markdown(rows, srows, trows=()):
     L += ["## Frame time at equal rpp (goal: ratio <= 1.01; the talk: 7.72 / 7.52 = 1.027)", "",
           "From the %s; ms/frame: median over the frames after warm-up of every repeat; sd: of the repeats' medians;" % (
               ft[0]["source"] if ft else "-"),
-          "min ratio: of the fastest frames (the better estimate on a loaded CPU device); the verdict reads the median ratio.", "",
-          "| scene | rpp | method | repeats | ms/frame (sd) | geometric ms/frame | frame ratio | min ratio | spatial-pass ratio | verdict |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+          "min ratio: of the fastest frames; paired: each run's spatial pass timed against the geometric heuristic's",
+          "on the same inputs, interleaved in one submission (geometric mean of the pairs' ratios, 95 % interval),",
+          "and the frame ratio that difference gives (the heuristics differ only in the spatial pass). The verdict",
+          "reads the paired frame ratio where the sweep has it, else the median ratio.", "",
+          "| scene | rpp | method | repeats | ms/frame (sd) | geometric ms/frame | frame ratio | min ratio | spatial-pass ratio "
+          "| paired spatial ratio [95 %] | paired frame ratio | verdict |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in ft:
-        L.append("| %s | %g | %s | %s | %s (%s) | %s | %s | %s | %s | %s |" % (
+        verdict_of = r["paired_frame"] if r["paired_frame"] is not None else r["frame"]
+        L.append("| %s | %g | %s | %s | %s (%s) | %s | %s | %s | %s | %s | %s | %s |" % (
             r["scene"], r["rpp"], r["method"], r["repeats"], _f(r["ms"], "%.2f"), _f(r["sd"], "%.2f"),
-            _f(r["ms_geo"], "%.2f"), _f(r["frame"]), _f(r["frame_min"]), _f(r["spatial"]), _verdict(r["frame"], 1.01)))
+            _f(r["ms_geo"], "%.2f"), _f(r["frame"]), _f(r["frame_min"]), _f(r["spatial"]), _interval(r["paired_spatial"]),
+            _f(r["paired_frame"], "%.4f"), _verdict(verdict_of, 1.01)))
     if not ft:
-        L.append("| not in this sweep | | | | | | | | | |")
+        L.append("| not in this sweep | | | | | | | | | | | |")
+    checks = sorted({(r["scene"], r["rpp"], r["null_check"]) for r in ft if r["null_check"][0] is not None})
+    if checks:
+        L += ["", "Null check, geometric timed against itself the same way (should hold 1): " + "; ".join(
+            "%s %g rpp %s" % (sc, rpp, _interval(t)) for sc, rpp, t in checks) + "."]
     q = contact_quality(rows)
     L += ["", "## Contact scene, 1 rpp with visibility reuse", "",
           "| target | goal | measured | mode | SMAPE (method / geometric) | verdict |", "|---|---|---|---|---|---|"]

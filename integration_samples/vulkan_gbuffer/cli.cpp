@@ -38,6 +38,9 @@ const char* usage_text() {
            "  --validate            Khronos validation + synchronization validation\n"
            "  --device D            physical device index or name substring\n"
            "  --export DIR          write the scene (PLY + JSON) as the sample sees it at the last frame\n"
+           "  --paired-spatial-timing N  after the last frame, time the spatial pass N times with the run's\n"
+           "                        parameters and N times with the geometric heuristic, interleaved in one\n"
+           "                        submission on the same inputs (1..1000; record.json \"paired_spatial\")\n"
            "Variant knobs (each sets one PdfsimParams field; default: pdfsim_params_default(), pdfsim/params.h):\n"
            "  --hybrid-count C      lobe|reservoir: the count driving the hybrid blend; default lobe\n"
            "  --n0 F                hybrid_count_scale N0 (frames or candidates), > 0 and <= 1e6; default 4\n"
@@ -159,6 +162,7 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--beta") o.beta = parse_float(a, value(), 0.0f, 1.0e6f);
         else if (a == "--acceptance") o.acceptance = one_of(a, value(), {"soft", "hard"});
         else if (a == "--estimator-sample") o.estimator_sample = one_of(a, value(), {"shared", "independent"});
+        else if (a == "--paired-spatial-timing") o.paired_spatial_timing = static_cast<uint32_t>(parse_int(a, value(), 1, 1000));
         else if (a == "--trace-reference") o.trace_reference = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
         else if (a == "--reference-cache") {
             o.reference_cache = value();
@@ -171,6 +175,8 @@ Options parse_command_line(int argc, char** argv) {
         throw UsageError("--trace-reference: cannot be combined with --reference (the trace renders ReSTIR frames)");
     if (o.shadow_rays == "ray-query" && o.shader_lang == "hlsl")
         throw UsageError("--shadow-rays ray-query: glslang's HLSL front end has no RayQuery; use --shader-lang dxc or glsl");
+    if (o.paired_spatial_timing > 0 && o.reference)
+        throw UsageError("--paired-spatial-timing: cannot be combined with --reference (it times ReSTIR's spatial pass)");
     if (!o.reference_cache.empty() && o.trace_reference == 0) throw UsageError("--reference-cache: needs --trace-reference N");
     return o;
 }

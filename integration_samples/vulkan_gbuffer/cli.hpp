@@ -58,6 +58,9 @@ struct Options {
     // Error trace (trace_metrics.hpp): 0 = off; N > 0 reference samples per pixel every frame.
     uint32_t trace_reference = 0;
     std::string reference_cache;             // --reference-cache DIR: the trace's references ("" = none)
+    // --paired-spatial-timing N: 0 = off; N pairs of spatial-pass dispatches (the run's parameters,
+    // the geometric heuristic) after the last frame (Renderer::time_spatial_pair).
+    uint32_t paired_spatial_timing = 0;
     bool help = false;
 };
 

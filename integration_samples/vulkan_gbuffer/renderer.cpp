@@ -76,7 +76,8 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
     // (each with its FrameContext::params), bound at a dynamic offset.
     const VkDeviceSize align = std::max<VkDeviceSize>(1, ctx_.props.limits.minStorageBufferOffsetAlignment);
     constants_stride_ = (sizeof(VgbFrameConstants) + align - 1) / align * align;
-    buffers_[VGB_B_FRAME] = ctx_.create_buffer(kPassCount * constants_stride_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    // One more block after the passes' for time_spatial_pair's second parameter set.
+    buffers_[VGB_B_FRAME] = ctx_.create_buffer((kPassCount + 1) * constants_stride_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     // History starts empty: zero reservoirs and lobe states unpack as "no sample" (reservoir.h,
     // direction_estimator.h), and the first frame has no valid history anyway.
     VkCommandBuffer cmd = ctx_.begin_commands();
@@ -497,6 +498,48 @@ void Renderer::render(const VgbFrameConstants& c, const FrameContext& frame, boo
             passes.push_back(p);
         }
     finish(cmd, passes);
+}
+
+std::vector<std::array<double, 2>> Renderer::time_spatial_pair(const VgbFrameConstants& c, const FrameContext& frame,
+                                                              const PdfsimParams& other, uint32_t pairs) {
+    std::vector<std::array<double, 2>> out;
+    if (!ctx_.timestamps || pairs == 0) return out;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    VkQueryPoolCreateInfo qci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qci.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qci.queryCount = 4 * pairs;
+    VGB_VK(vkCreateQueryPool(ctx_.device, &qci, nullptr, &pool));
+    VkCommandBuffer cmd = ctx_.begin_commands();
+    begin_frame(cmd, c, frame);  // the passes' blocks as the last frame had them
+    VgbFrameConstants k = c;
+    k.params = other;
+    std::memcpy(static_cast<char*>(buffers_[VGB_B_FRAME].mapped) + kPassCount * constants_stride_, &k, sizeof(k));
+    vkCmdResetQueryPool(cmd, pool, 0, 4 * pairs);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_[kPassSpatial]);
+    for (uint32_t i = 0; i < pairs; ++i)
+        for (uint32_t j = 0; j < 2; ++j) {
+            // Pair i runs (frame's, other) when i is even, (other, frame's) when odd, so neither
+            // set always runs second (warm caches, a core freed by the first).
+            const bool run_other = (j == 1) != (i % 2 == 1);
+            const uint32_t offset = static_cast<uint32_t>((run_other ? kPassCount : kPassSpatial) * constants_stride_);
+            const uint32_t q = 4 * i + 2 * (run_other ? 1u : 0u);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &sets_[last_set_], 1, &offset);
+            vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool, q);
+            vkCmdDispatch(cmd, (cfg_.width + kGroup - 1) / kGroup, (cfg_.height + kGroup - 1) / kGroup, 1);
+            // Each dispatch finishes before the next starts (the same order a frame has).
+            barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+            vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool, q + 1);
+        }
+    ctx_.submit_and_wait(cmd);
+    std::vector<uint64_t> t(4 * size_t(pairs), 0);
+    VGB_VK(vkGetQueryPoolResults(ctx_.device, pool, 0, 4 * pairs, t.size() * sizeof(uint64_t), t.data(), sizeof(uint64_t),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    vkDestroyQueryPool(ctx_.device, pool, nullptr);
+    for (uint32_t i = 0; i < pairs; ++i)
+        out.push_back({double(t[4 * i + 1] - t[4 * i]) * ctx_.timestamp_period_ns * 1e-6,
+                       double(t[4 * i + 3] - t[4 * i + 2]) * ctx_.timestamp_period_ns * 1e-6});
+    return out;
 }
 
 void Renderer::reference(const VgbFrameConstants& c, const FrameContext& frame) {

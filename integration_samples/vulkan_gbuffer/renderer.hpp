@@ -79,6 +79,14 @@ public:
     void render(const VgbFrameConstants& c, const FrameContext& frame, bool restir);
     // One reference dispatch (c.reference.x/y: sample range) at the G-buffer of the last render().
     void reference(const VgbFrameConstants& c, const FrameContext& frame);
+    // Paired timing of the spatial pass (--paired-spatial-timing): after the last render(), with
+    // its inputs unchanged, dispatches the spatial pass 2 x `pairs` times in one submission,
+    // alternating between the frame's parameters and `other` (the order swapped every pair), and
+    // returns each pair's {frame's ms, other's ms} from timestamps. It overwrites the final
+    // reservoirs and the debug views: call it after the outputs are read. Empty without
+    // timestamp support.
+    std::vector<std::array<double, 2>> time_spatial_pair(const VgbFrameConstants& c, const FrameContext& frame,
+                                                         const PdfsimParams& other, uint32_t pairs);
     // Zeroes the reference sums.
     void clear_reference();
 

@@ -381,6 +381,52 @@ int run(const Options& o) {
         written.push_back("normal");
     }
 
+    // ---- paired spatial-pass timing (after the outputs: it overwrites the final reservoirs) ------
+    // The heuristics differ only in the spatial pass (the lobe estimator runs under every one), so
+    // the frame-time ratio to geometric is the spatial pass's difference over the frame. Timed
+    // back to back on the same inputs, the pairs share whatever slows the machine down, which
+    // separate runs do not (docs/results.md "Targets").
+    nlohmann::json paired;
+    if (o.paired_spatial_timing > 0 && !o.reference) {
+        PdfsimParams base = frame.params(Pass::spatial);
+        base.heuristic = PDFSIM_HEURISTIC_GEOMETRIC;
+        std::vector<std::array<double, 2>> t = renderer.time_spatial_pair(c, frame, base, o.paired_spatial_timing);
+        std::vector<double> a, b, lr;
+        double delta = 0.0;
+        for (const auto& p : t) {
+            a.push_back(p[0]);
+            b.push_back(p[1]);
+            if (p[0] > 0.0 && p[1] > 0.0) lr.push_back(std::log(p[0] / p[1]));
+            delta += (p[0] - p[1]) / double(t.size());
+        }
+        paired["pairs"] = t.size();
+        paired["baseline_heuristic"] = "geometric";
+        paired["ms"] = a;
+        paired["baseline_ms"] = b;
+        if (lr.size() >= 2) {
+            // Geometric mean of the per-pair ratios, with a normal-approximation 95 % interval of
+            // the mean log ratio (the pairs are many: 1.96 standard errors).
+            double m = 0.0, v = 0.0;
+            for (double x : lr) m += x / double(lr.size());
+            for (double x : lr) v += (x - m) * (x - m) / double(lr.size() - 1);
+            const double se = std::sqrt(v / double(lr.size()));
+            paired["ratio"] = std::exp(m);
+            paired["ratio_ci95"] = {std::exp(m - 1.96 * se), std::exp(m + 1.96 * se)};
+            paired["ms_median"] = median(a);
+            paired["baseline_ms_median"] = median(b);
+            paired["delta_ms_mean"] = delta;
+            const double f = median(frame_times);
+            // The frame with the geometric spatial pass instead: f - delta.
+            paired["frame_ratio"] = f - delta > 0.0 ? nlohmann::json(f / (f - delta)) : nlohmann::json(nullptr);
+            std::printf("paired spatial pass: %s %.3f ms, geometric %.3f ms (medians of %zu pairs), ratio %.4f "
+                        "[%.4f, %.4f] (95 %%), frame ratio %.4f\n",
+                        o.method.c_str(), median(a), median(b), t.size(), std::exp(m), std::exp(m - 1.96 * se),
+                        std::exp(m + 1.96 * se), f - delta > 0.0 ? f / (f - delta) : -1.0);
+        } else {
+            std::printf("paired spatial pass: no timestamps on this device\n");
+        }
+    }
+
     // ---- rays, timings, memory ------------------------------------------------------------------
     double rays_sum = 0.0;
     for (double r : rays_per_frame) rays_sum += r;
@@ -434,6 +480,7 @@ int run(const Options& o) {
     rec["pass_ms"] = ms_frames;  // per frame after warm-up (reference: per batch)
     rec["frame_ms_median"] = o.reference ? -1.0 : median(frame_times);
     rec["frame_ms"] = o.reference ? std::vector<double>() : frame_times;
+    if (!paired.is_null()) rec["paired_spatial"] = paired;
     if (trace) {
         nlohmann::json t = trace->to_json(o.trace_reference, o.warmup);
         t["reference_cache"] = cache->enabled() ? o.reference_cache : "";

@@ -6,7 +6,8 @@
 #   sample_vulkan_tests       scenes x methods under validation, determinism, GLSL = HLSL,
 #                             reference vs closed form and its convergence, contact-shadow
 #                             behaviour of the heuristics, bias correction, the error
-#                             trace (--trace-reference: errors, cache, seed independence)  label gpu
+#                             trace (--trace-reference: errors, cache, seed independence),
+#                             --paired-spatial-timing's record and unchanged outputs      label gpu
 #   sample_vulkan_ray_query_tests  --shadow-rays ray-query gives the shader BVH's images bit for
 #                             bit, on the lavapipe with ray queries that scripts/install-deps.sh
 #                             unpacks (PDFSIM_RAY_QUERY_ICD); without it the test
@@ -36,6 +37,7 @@ if(TARGET sample_vulkan_cli_tests)
 endif()
 pdfsim_add_catch_test(sample_vulkan_tests LABEL gpu
     SOURCES test_scenes_methods.cpp test_determinism.cpp test_reference.cpp test_behaviour.cpp test_trace.cpp
+            test_paired_timing.cpp
     LIBS sample_vulkan_support vgb_scene)
 if(TARGET sample_vulkan_tests)
     add_dependencies(sample_vulkan_tests pdfsim_vulkan_gbuffer)

@@ -56,6 +56,11 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--trace-reference 64 --reference", "--trace-reference"},
         {"--reference-cache /tmp", "--reference-cache"},
         {"--trace-reference 64 --reference-cache ''", "--reference-cache"},
+        // the paired spatial-pass timing
+        {"--paired-spatial-timing 0", "--paired-spatial-timing"},
+        {"--paired-spatial-timing 1001", "--paired-spatial-timing"},
+        {"--paired-spatial-timing x", "--paired-spatial-timing"},
+        {"--paired-spatial-timing 4 --reference", "--paired-spatial-timing"},
     };
     for (const Case& c : cases) {
         INFO("args: " << c.args);
@@ -68,7 +73,8 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
     CHECK(help.status == 0);
     CHECK(help.output.find("--rpp") != std::string::npos);
     for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--history-rise-ratio", "--alpha", "--beta",
-                            "--acceptance", "--estimator-sample", "--trace-reference", "--reference-cache"}) {
+                            "--acceptance", "--estimator-sample", "--trace-reference", "--reference-cache",
+                            "--paired-spatial-timing"}) {
         INFO("--help lists " << opt);
         CHECK(help.output.find(opt) != std::string::npos);
     }

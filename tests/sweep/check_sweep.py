@@ -113,6 +113,11 @@ def main():
         check(keys and {r["config"] for r in srows} == keys, "%s CSV: one row per %s configuration" % (part, part))
         for r in srows:
             check(math.isfinite(float(r["ms_frame"])) and float(r["ms_frame"]) > 0, "%s row %s: ms_frame" % (part, r["config"]))
+            if part == "timing":  # the paired spatial-pass timing, pooled over the repeats
+                ok = r.get("spatial_ratio_paired") not in (None, "")
+                ok = ok and float(r["spatial_ratio_paired_lo"]) <= float(r["spatial_ratio_paired"]) <= float(r["spatial_ratio_paired_hi"])
+                ok = ok and int(float(r["paired_pairs"])) == 2 * sweep_plan.MODES["tiny"]["timing"]["paired"]
+                check(ok, "timing row %s: paired spatial ratio inside its interval, pairs of both repeats" % r["config"])
     for name in CHARTS:
         for ext, magic in (("png", b"\x89PNG"), ("svg", b"<?xml")):
             p = os.path.join(args.out, "charts", "tiny_%s.%s" % (name, ext))

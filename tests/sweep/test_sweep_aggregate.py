@@ -200,6 +200,48 @@ class TargetsTest(unittest.TestCase):
         self.assertEqual(ft[0]["source"], "timing part")
         self.assertAlmostEqual(targets.frame_time(rows)[0]["frame"], 3.0)
 
+    def test_paired_spatial_pooled_over_repeats(self):
+        # Repeat 1: ratios 2 and 2; repeat 2: ratios 1.5 and 6 (geometric mean 3). Pooled geometric
+        # mean = (2 * 2 * 1.5 * 6) ** (1 / 4) = 6 ** 0.5, not the mean of the ratios (2.875) nor the
+        # ratio of the means; frame ratio = F / (F - d) with d the mean difference (1+2+1+5)/4 = 2.25.
+        recs = [dict(record([0.5] * 4, frame_ms=(20.0, 20.0)), paired_spatial=dict(ms=[2.0, 4.0], baseline_ms=[1.0, 2.0])),
+                dict(record([0.5] * 4, seed=2, frame_ms=(20.0, 20.0)),
+                     paired_spatial=dict(ms=[3.0, 6.0], baseline_ms=[2.0, 1.0]))]
+        runs = [run(part="timing", trace=0, paired=4, seed=1), run(part="timing", trace=0, paired=4, seed=2)]
+        row = agg.scaling_rows(list(zip(runs, recs)))[0]
+        self.assertEqual(row["paired_pairs"], 4)
+        self.assertAlmostEqual(row["spatial_ratio_paired"], 6 ** 0.5)
+        self.assertLess(row["spatial_ratio_paired_lo"], 6 ** 0.5)
+        self.assertGreater(row["spatial_ratio_paired_hi"], 6 ** 0.5)
+        self.assertAlmostEqual(row["spatial_ratio_paired_repeat_sd"], 1.0 / 2 ** 0.5)  # sd of 2 and 3
+        self.assertAlmostEqual(row["frame_ratio_paired"], 20.0 / (20.0 - 2.25))
+        # Without the record field (main part, old records) the columns stay empty.
+        row = agg.scaling_rows([(run(part="timing", trace=0), record([0.5] * 4))])[0]
+        self.assertIsNone(row["spatial_ratio_paired"])
+        self.assertIsNone(row["frame_ratio_paired"])
+
+    def test_paired_only_on_timing_runs(self):
+        for mode in ("tiny", "quick", "study", "full"):
+            for r in plan.plan(mode):
+                a = plan.sample_args(r, "/c")
+                self.assertEqual("--paired-spatial-timing" in a, r["part"] == "timing", (mode, r["part"]))
+
+    def test_frame_time_verdict_reads_the_paired_ratio(self):
+        rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
+        trows = [dict(scene="contact", method="geometric", rpp=1.0, ms_frame=8.0, ms_spatial=4.0, seeds=4,
+                      spatial_ratio_paired=1.001, spatial_ratio_paired_lo=0.99, spatial_ratio_paired_hi=1.012),
+                 dict(scene="contact", method="hybrid", rpp=1.0, ms_frame=8.0, ms_spatial=4.0, seeds=4,
+                      frame_ratio_paired=1.03, spatial_ratio_paired=1.06, spatial_ratio_paired_lo=1.05,
+                      spatial_ratio_paired_hi=1.07)]
+        ft = targets.frame_time(rows, trows)
+        self.assertAlmostEqual(ft[0]["frame"], 1.0)
+        self.assertAlmostEqual(ft[0]["paired_frame"], 1.03)
+        md = targets.markdown(rows, [], trows)
+        self.assertIn("1.060 [1.050, 1.070]", md)
+        self.assertIn("missed by 0.02", md)  # the paired 1.03, not the median ratio 1.00
+        self.assertIn("Null check", md)
+        self.assertIn("1.001 [0.990, 1.012]", md)
+
     def test_verdict(self):
         self.assertEqual(targets._verdict(0.5, 0.55), "met")
         self.assertTrue(targets._verdict(0.66, 0.55).startswith("missed by 0.11"))
