@@ -9,7 +9,8 @@ charts/ folder):
                                       method over rpp and one line style per device
   devices_<mode>.md                   per device: the frame-time ratios pdfsim/geometric and
                                       hybrid/geometric at equal rpp (from the interleaved timing runs,
-                                      timing_<mode>.csv, and from the sweep rows), and how far the
+                                      timing_<mode>.csv, their paired spatial-pass timing, and from
+                                      the sweep rows), and how far the
                                       devices' SMAPE of the same configuration lie apart
 A device is named by its records (OUT/runs/*.json: device, driver, shadow rays), or by --labels.
 
@@ -77,7 +78,8 @@ def config_key(r):
 
 def ratios(rows, timing):
     """{(source, scene, rpp): {method: ratio to geometric}} from the timing runs (medians of the
-    interleaved repeats) and from the sweep rows (ms_frame of the default configurations)."""
+    interleaved repeats, and their paired spatial-pass timing) and from the sweep rows (ms_frame of
+    the default configurations)."""
     out = {}
     by = {}
     for r in timing:
@@ -86,6 +88,12 @@ def ratios(rows, timing):
         if "geometric" in ms:
             g = statistics.median(ms["geometric"])
             out[("timing runs", scene, rpp)] = {m: statistics.median(v) / g for m, v in ms.items() if m != "geometric" and g > 0}
+    # The timing runs' paired spatial-pass timing (sweep_aggregate.PAIRED_COLUMNS): the frame ratio
+    # with geometric's spatial pass on the same inputs, where the records have it.
+    for r in timing:
+        v = r.get("frame_ratio_paired")
+        if r["method"] != "geometric" and isinstance(v, float) and math.isfinite(v):
+            out.setdefault(("paired spatial pass", r["scene"], r["rpp"]), {})[r["method"]] = v
     for r in defaults(rows, visibility="reuse", method="geometric"):
         g = r["ms_frame"]
         if not g or g <= 0:

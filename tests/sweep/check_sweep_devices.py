@@ -65,6 +65,10 @@ def main():
     for d in ("1", "2"):
         rows = re.findall(r"^\| %s \| (sweep rows|timing runs) \| contact \| ([0-9.]+) \| ([0-9.]+|-) \| ([0-9.]+) \|$" % d, md, re.M)
         check(len(rows) > 0, "device %s has contact ratio rows with a finite hybrid/geometric ratio" % d)
+    # Device 1 is sweep.tiny's output, whose timing part has the paired spatial-pass timing (tiny:
+    # hybrid against geometric only); device 2's sweep runs without the timing part.
+    paired = re.findall(r"^\| 1 \| paired spatial pass \| contact \| 1 \| - \| ([0-9.]+) \|$", md, re.M)
+    check(len(paired) == 1, "device 1 has the paired spatial-pass frame ratio of the hybrid")
     gap = re.search(r"^\| (\d+) \| ([0-9.]+) \| ([0-9.]+) \|$", md, re.M)
     check(gap is not None and int(gap.group(1)) == 6, "6 configurations on both devices (contact: 3 methods x 2 rpp)")
     if gap:
