@@ -30,14 +30,24 @@ PDFSIM_FUNC pdfsim_int2 pdfsim_spatial_offset(pdfsim_uint j, pdfsim_uint k, pdfs
 // "more accepted than not". [chosen here]
 PDFSIM_CONST pdfsim_float PDFSIM_PAIRWISE_KEEP_THRESHOLD = 0.5f;
 
+// Soft acceptance weights (S^beta, the hybrid's blend) below this count as a rejection under 1/M
+// and soft pairwise MIS: such a neighbour adds at most a thousandth of its confidence, yet without
+// the floor it would cost the merge pass as much as a fully accepted one (its surface, reservoir
+// and targets loaded and evaluated again), because S^beta is almost never exactly 0 while the
+// geometric test's 0 skips the neighbour. Measured on the sample's contact scene (docs/results.md
+// "Targets"): the lobe methods' spatial pass from 1.04-1.05x geometric's to 0.99-1.01x, SMAPE
+// equal or lower. The 0/1 tests are not affected. [chosen here]
+PDFSIM_CONST pdfsim_float PDFSIM_ACCEPTANCE_FLOOR = 0.001f;
+
 // Effective confidence of a neighbour with acceptance weight a and confidence m under the
-// normalization mode: 1/M and soft pairwise scale m by a; hard pairwise keeps m iff
-// a >= PDFSIM_PAIRWISE_KEEP_THRESHOLD.
+// normalization mode: 1/M and soft pairwise scale m by a, and give 0 below
+// PDFSIM_ACCEPTANCE_FLOOR; hard pairwise keeps m iff a >= PDFSIM_PAIRWISE_KEEP_THRESHOLD.
 PDFSIM_FUNC pdfsim_float pdfsim_effective_confidence(pdfsim_float a, pdfsim_float m, pdfsim_uint normalization)
 {
     pdfsim_float aa = pdfsim_clamp_finite(a, 0.0f, 1.0f);
     pdfsim_float mm = pdfsim_sanitize_weight(m);
     if (normalization == PDFSIM_NORMALIZATION_PAIRWISE) return aa >= PDFSIM_PAIRWISE_KEEP_THRESHOLD ? mm : 0.0f;
+    if (aa < PDFSIM_ACCEPTANCE_FLOOR) return 0.0f;
     pdfsim_float e = aa * mm;
     return e >= PDFSIM_FLT_MIN_NORMAL ? e : 0.0f;  // a denormal product would be 0 on GPUs only
 }
