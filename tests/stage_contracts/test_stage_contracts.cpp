@@ -775,3 +775,31 @@ TEST_CASE("stage contracts: spatial offsets are uniform over the disk's area", "
                     chi, worst);
     }
 }
+
+TEST_CASE("stage contracts: a soft acceptance below the floor counts as a rejection in the merges", "[stages][cpu]")
+{
+    // PDFSIM_ACCEPTANCE_FLOOR (spatial_resampling.h; mutation tried: the floor's line removed, red): under 1/M and soft pairwise MIS a weight below
+    // it gives confidence 0 (the neighbour is skipped like a rejected one); at and above it the
+    // confidence is a * m; hard pairwise keeps its own threshold (0.5) and is unchanged.
+    const float m = 4.0f;
+    REQUIRE(PDFSIM_ACCEPTANCE_FLOOR == 0.001f);
+    for (pdfsim_uint norm : {PDFSIM_NORMALIZATION_INV_M, PDFSIM_NORMALIZATION_PAIRWISE_SOFT})
+    {
+        INFO("normalization " << norm);
+        CHECK(pdfsim_effective_confidence(0.0009f, m, norm) == 0.0f);
+        CHECK(pdfsim_effective_confidence(1e-20f, m, norm) == 0.0f);
+        CHECK(pdfsim_effective_confidence(0.001f, m, norm) == Approx(0.004f).epsilon(1e-6));
+        CHECK(pdfsim_effective_confidence(0.0011f, m, norm) == Approx(0.0044f).epsilon(1e-6));
+        CHECK(pdfsim_effective_confidence(0.3f, m, norm) == Approx(1.2f).epsilon(1e-6));
+        CHECK(pdfsim_effective_confidence(1.0f, m, norm) == m);
+    }
+    CHECK(pdfsim_effective_confidence(0.0009f, m, PDFSIM_NORMALIZATION_PAIRWISE) == 0.0f);
+    CHECK(pdfsim_effective_confidence(0.49f, m, PDFSIM_NORMALIZATION_PAIRWISE) == 0.0f);
+    CHECK(pdfsim_effective_confidence(0.5f, m, PDFSIM_NORMALIZATION_PAIRWISE) == m);
+    // The 0/1 tests: 0 stays 0 and 1 keeps the whole confidence in every mode.
+    for (pdfsim_uint norm : {PDFSIM_NORMALIZATION_INV_M, PDFSIM_NORMALIZATION_PAIRWISE, PDFSIM_NORMALIZATION_PAIRWISE_SOFT})
+    {
+        CHECK(pdfsim_effective_confidence(0.0f, m, norm) == 0.0f);
+        CHECK(pdfsim_effective_confidence(1.0f, m, norm) == m);
+    }
+}
