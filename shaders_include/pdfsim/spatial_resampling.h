@@ -35,8 +35,8 @@ PDFSIM_CONST pdfsim_float PDFSIM_PAIRWISE_KEEP_THRESHOLD = 0.5f;
 // the floor it would cost the merge pass as much as a fully accepted one (its surface, reservoir
 // and targets loaded and evaluated again), because S^beta is almost never exactly 0 while the
 // geometric test's 0 skips the neighbour. Measured on the sample's contact scene (docs/results.md
-// "Targets"): the lobe methods' spatial pass from 1.04-1.05x geometric's to 0.99-1.01x, SMAPE
-// equal or lower. The 0/1 tests are not affected. [chosen here]
+// "Targets", paired timing): the lobe methods' spatial pass from 1.038-1.056x geometric's to
+// 0.985-1.003x, SMAPE equal or lower. The 0/1 tests are not affected. [chosen here]
 PDFSIM_CONST pdfsim_float PDFSIM_ACCEPTANCE_FLOOR = 0.001f;
 
 // Effective confidence of a neighbour with acceptance weight a and confidence m under the

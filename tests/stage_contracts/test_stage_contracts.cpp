@@ -778,9 +778,10 @@ TEST_CASE("stage contracts: spatial offsets are uniform over the disk's area", "
 
 TEST_CASE("stage contracts: a soft acceptance below the floor counts as a rejection in the merges", "[stages][cpu]")
 {
-    // PDFSIM_ACCEPTANCE_FLOOR (spatial_resampling.h; mutation tried: the floor's line removed, red): under 1/M and soft pairwise MIS a weight below
-    // it gives confidence 0 (the neighbour is skipped like a rejected one); at and above it the
-    // confidence is a * m; hard pairwise keeps its own threshold (0.5) and is unchanged.
+    // PDFSIM_ACCEPTANCE_FLOOR (spatial_resampling.h): under 1/M and soft pairwise MIS a weight
+    // below it gives confidence 0 (the neighbour is skipped like a rejected one); at and above it
+    // the confidence is a * m; hard pairwise keeps its own threshold (0.5) and is unchanged.
+    // Mutation tried: the floor's line removed (4 checks red).
     const float m = 4.0f;
     REQUIRE(PDFSIM_ACCEPTANCE_FLOOR == 0.001f);
     for (pdfsim_uint norm : {PDFSIM_NORMALIZATION_INV_M, PDFSIM_NORMALIZATION_PAIRWISE_SOFT})
@@ -802,4 +803,70 @@ TEST_CASE("stage contracts: a soft acceptance below the floor counts as a reject
         CHECK(pdfsim_effective_confidence(0.0f, m, norm) == 0.0f);
         CHECK(pdfsim_effective_confidence(1.0f, m, norm) == m);
     }
+}
+
+// The spatial stage with the similarity: a neighbour whose acceptance S^beta lies in (0, floor)
+// is not used (neighbors_used 0, the empty canonical stays empty), while the same neighbour with a
+// smaller beta, accepted above the floor, is used by every slot. The acceptance itself is read from
+// the stage's acceptance_sum, so the test checks the stage's skip, whatever S^beta's value.
+// Mutation tried: the floor's line removed (the first case uses all 4 neighbours, red).
+TEST_CASE("stage contracts: the spatial stage skips neighbours accepted below the floor", "[stages][cpu]")
+{
+    reset_state();
+    const pdfsim_uint2 pixel(32u, 32u);
+    state().surface = [](pdfsim_int2, bool, PdfsimBridgeSurface& out) {
+        out = flat_surface(glm::vec3(0.0f), 5.0f);
+        return true;
+    };
+    state().reservoir = [](pdfsim_int2, PdfsimReservoir& r) {
+        r = pdfsim_reservoir_empty();
+        r.light_id = 7u;
+        r.light_uv = pdfsim_float2(0.5f, 0.5f);
+        r.target = 1.0f;
+        r.W = 1.0f;
+        r.M = 1.0f;
+        return true;
+    };
+    // Lobes 40 degrees apart, both fairly sharp (|mean| 0.9, many frames).
+    const float c = float(std::cos(40.0 * 3.14159265358979323846 / 180.0)), s = float(std::sin(40.0 * 3.14159265358979323846 / 180.0));
+    state().lobe = [&](pdfsim_int2, PdfsimLobeState& l) {
+        l.mean = 0.9f * glm::vec3(s, 0.0f, c);
+        l.weight = 20.0f;
+        l.count = 20.0f;
+        return true;
+    };
+    PdfsimLobeState own;
+    own.mean = glm::vec3(0.0f, 0.0f, 0.9f);
+    own.weight = 20.0f;
+    own.count = 20.0f;
+    PdfsimReservoir canonical = pdfsim_reservoir_empty();
+    canonical.M = 1.0f;
+    PdfsimParams p = base_params();
+    p.heuristic = PDFSIM_HEURISTIC_SIMILARITY;
+    p.spatial_samples = 4u;
+    p.spatial_radius = 4.0f;
+    int below_seen = 0, above_seen = 0;
+    for (float beta : {30.0f, 3.0f, 0.3f, 0.03f})
+    {
+        p.vmf_beta = beta;
+        const PdfsimSpatialResult r = pdfsim_spatial_resampling(canonical, flat_surface(glm::vec3(0.0f), 5.0f), own, pixel, p);
+        const double a = r.acceptance_sum / double(p.spatial_samples);  // every neighbour has the same lobe
+        INFO("beta " << beta << ": acceptance " << a << ", neighbours used " << r.neighbors_used);
+        REQUIRE(a >= 0.0);
+        if (a > 0.0 && a < double(PDFSIM_ACCEPTANCE_FLOOR))
+        {
+            ++below_seen;
+            CHECK(r.neighbors_used == 0u);
+            CHECK_FALSE(pdfsim_reservoir_has_sample(r.reservoir));
+        }
+        else if (a >= 2.0 * double(PDFSIM_ACCEPTANCE_FLOOR))
+        {
+            ++above_seen;
+            CHECK(r.neighbors_used == p.spatial_samples);
+            CHECK(pdfsim_reservoir_has_sample(r.reservoir));
+        }
+    }
+    // The lobes must have given both cases (else the test would check nothing).
+    CHECK(below_seen >= 1);
+    CHECK(above_seen >= 1);
 }
