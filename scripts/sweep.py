@@ -11,7 +11,9 @@ each record names the binary by its SHA-1 in "sweep"), then writes
   OUT/series_<mode>.json   per-frame errors and error by pixel age (chart 3)
   OUT/timing_<mode>.csv    frame times of geometric, pdfsim and hybrid at equal rpp, repeated and
                            interleaved (the frame-time ratios are read from it)
-  OUT/scaling_<mode>.csv   timings over image size, neighbours k and light count
+  OUT/scaling_<mode>.csv   timings over image size and light count (separate runs)
+  OUT/neighbors_<mode>.csv the spatial pass over k = 1..8 neighbours, timed interleaved inside
+                           one run per method (the sample's --neighbor-scaling-timing)
   OUT/targets_<mode>.md    issue 7's targets against the measured values
   charts                   docs/results/<mode>_*.png|svg when OUT is the repository's results/,
                            else OUT/charts/ (or --charts DIR)
@@ -258,22 +260,26 @@ def report(runs, args):
     rows = sweep_aggregate.config_rows(main)
     srows = sweep_aggregate.scaling_rows(scale)
     trows = sweep_aggregate.scaling_rows(timing)
+    nrows = sweep_aggregate.neighbor_rows(scale)
     series = sweep_aggregate.series(main)
     csv_path = os.path.join(args.out, "sweep_%s.csv" % args.mode)
     sweep_aggregate.write_csv(csv_path, rows, sweep_aggregate.COLUMNS)
     sweep_aggregate.write_csv(os.path.join(args.out, "scaling_%s.csv" % args.mode), srows, sweep_aggregate.SCALING_COLUMNS)
     sweep_aggregate.write_csv(os.path.join(args.out, "timing_%s.csv" % args.mode), trows, sweep_aggregate.SCALING_COLUMNS)
+    sweep_aggregate.write_csv(os.path.join(args.out, "neighbors_%s.csv" % args.mode), nrows, sweep_aggregate.NEIGHBOR_COLUMNS)
     _write_atomic(os.path.join(args.out, "series_%s.json" % args.mode), json.dumps(series, sort_keys=True, indent=1))
     # The charts and targets read the CSV back: they show what the file says.
     rows = sweep_aggregate.read_csv(csv_path)
     srows = sweep_aggregate.read_csv(os.path.join(args.out, "scaling_%s.csv" % args.mode))
     trows = sweep_aggregate.read_csv(os.path.join(args.out, "timing_%s.csv" % args.mode))
-    _write_atomic(os.path.join(args.out, "targets_%s.md" % args.mode), sweep_targets.markdown(rows, srows, trows))
+    nrows = sweep_aggregate.read_csv(os.path.join(args.out, "neighbors_%s.csv" % args.mode))
+    _write_atomic(os.path.join(args.out, "targets_%s.md" % args.mode), sweep_targets.markdown(rows, srows, trows, nrows))
     pictures = [(r, os.path.join(args.out, "pictures", sweep_plan.config_key(r))) for r in runs if is_picture(r)]
     os.makedirs(args.charts, exist_ok=True)
-    files = sweep_charts.all_charts(rows, series, srows, pictures, args.charts, args.mode)
-    print("wrote %s (%d rows), timing_%s.csv (%d rows), scaling_%s.csv (%d rows), targets_%s.md, %d chart files in %s" % (
-        csv_path, len(rows), args.mode, len(trows), args.mode, len(srows), args.mode, len(files), args.charts), flush=True)
+    files = sweep_charts.all_charts(rows, series, srows, pictures, args.charts, args.mode, nrows)
+    print("wrote %s (%d rows), timing_%s.csv (%d rows), scaling_%s.csv (%d rows), neighbors_%s.csv (%d rows), "
+          "targets_%s.md, %d chart files in %s" % (csv_path, len(rows), args.mode, len(trows), args.mode, len(srows),
+                                                    args.mode, len(nrows), args.mode, len(files), args.charts), flush=True)
 
 
 def main(argv):

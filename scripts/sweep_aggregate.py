@@ -41,6 +41,16 @@ SCALING_COLUMNS = ["part", "scene", "method", "rpp", "width", "height", "pixels"
                    "device", "ms_frame", "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min"] + \
                   ["ms_" + p for p in sweep_plan.PASSES] + ["ms_%s_min" % p for p in sweep_plan.PASSES] + \
                   PAIRED_COLUMNS + ["rpp_traced", "load1", "others_cores", "config"]
+# The neighbours series: one row per k of each scaling run that timed k = 1..8 interleaved (the
+# sample's record "neighbor_scaling", integration_samples/vulkan_gbuffer/neighbor_scaling.hpp):
+# ms_spatial_profile = the within-round profile at the median round's level, ms_spatial_median =
+# the raw median over rounds; the run's line through the profile (intercept_ms + per_neighbor_ms k,
+# r2, max_residual_fraction) and one neighbour's cost against the pass without neighbours
+# (per_neighbor_fraction with its 95 % interval over the rounds, _lo, _hi), repeated on each k's row.
+NEIGHBOR_COLUMNS = ["scene", "method", "width", "height", "pixels", "vpls", "seed", "device", "rounds", "neighbors",
+                    "ms_spatial_profile", "ms_spatial_median", "intercept_ms", "per_neighbor_ms", "r2",
+                    "max_residual_ms", "max_residual_fraction", "per_neighbor_fraction", "per_neighbor_fraction_lo",
+                    "per_neighbor_fraction_hi", "load1", "config"]
 
 # Mask-restricted fields and the pixel count that says whether the mask was empty that frame.
 MASKED = {"smape_contact": "contact_pixels", "bias_contact": "contact_pixels", "smape_glossy": "glossy_pixels",
@@ -131,6 +141,31 @@ def _quantile(xs, q):
 def _sd(xs):
     xs = [x for x in xs if x is not None]
     return statistics.stdev(xs) if len(xs) > 1 else None
+
+
+def neighbor_rows(runs_and_records):
+    """The rows of NEIGHBOR_COLUMNS: each record with a neighbor_scaling, one row per k (the record's
+    own statistics; nothing is recomputed here)."""
+    rows = []
+    for run, rec in runs_and_records:
+        ns = rec.get("neighbor_scaling")
+        if not ns:
+            continue
+        ks, prof, med = ns.get("neighbors") or [], ns.get("ms_profile") or [], ns.get("ms_median") or []
+        ci = ns.get("per_neighbor_fraction_ci95") or [None, None]
+        for i, k in enumerate(ks):
+            rows.append(dict(scene=run["scene"], method=run["method"], width=run["width"], height=run["height"],
+                             pixels=run["width"] * run["height"], vpls=rec.get("vpls", run["vpls"]), seed=run["seed"],
+                             device=str(rec.get("device", "?")), rounds=ns.get("rounds"), neighbors=k,
+                             ms_spatial_profile=prof[i] if i < len(prof) else None,
+                             ms_spatial_median=med[i] if i < len(med) else None,
+                             intercept_ms=ns.get("intercept_ms"), per_neighbor_ms=ns.get("per_neighbor_ms"),
+                             r2=ns.get("r2"), max_residual_ms=ns.get("max_residual_ms"),
+                             max_residual_fraction=ns.get("max_residual_fraction"),
+                             per_neighbor_fraction=ns.get("per_neighbor_fraction"), per_neighbor_fraction_lo=ci[0],
+                             per_neighbor_fraction_hi=ci[1], load1=(rec.get("sweep") or {}).get("loadavg", [None])[0],
+                             config=sweep_plan.config_key(sweep_plan.config_of(run))))
+    return rows
 
 
 def _paired_fields(records, ms_frame):

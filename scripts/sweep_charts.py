@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import sweep_plan  # noqa: E402
+import sweep_targets  # noqa: E402
 
 COLORS = {"none": "0.55", "geometric": "tab:blue", "material": "tab:green", "lin": "tab:purple",
           "pdfsim": "tab:orange", "hybrid": "tab:red"}
@@ -299,9 +300,11 @@ def chart_pictures(pictures, base, rpp=1.0):
     return _save(fig, base)
 
 
-def chart_scaling(srows, base):
-    """Minimum ms over frames (solid; the median dotted): the short scaling runs on a loaded CPU
-    device move their medians more than the shape."""
+def chart_scaling(srows, base, nrows=()):
+    """Pixels and lights: minimum ms over frames (solid; the median dotted): the short scaling runs
+    on a loaded CPU device move their medians more than the shape. Neighbours: the interleaved
+    series of the neighbours CSV (its within-round profile solid, the raw medians over rounds
+    dotted) where the sweep has one, else the scaling rows' k."""
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
     methods = [m for m in sweep_plan.METHODS if any(r["method"] == m for r in srows)]
     if not methods:
@@ -312,6 +315,8 @@ def chart_scaling(srows, base):
     def lo(r, name):
         return r.get(name + "_min") if r.get(name + "_min") is not None else r[name]
 
+    nk_series = sweep_targets.neighbors(nrows)
+
     for m in methods:
         rs = [r for r in srows if r["method"] == m]
         base_px = max((r["pixels"] for r in rs), key=lambda p: sum(1 for r in rs if r["pixels"] == p))
@@ -321,16 +326,23 @@ def chart_scaling(srows, base):
         x = [r["pixels"] for r in size]
         axes[0].plot(x, [lo(r, "ms_spatial") for r in size], marker="o", color=COLORS[m], label=m + " spatial")
         axes[0].plot(x, [lo(r, "ms_frame") for r in size], marker="s", ls="--", color=COLORS[m], label=m + " frame")
-        ks = sorted([r for r in rs if r["pixels"] == base_px and r["vpls"] == vmode], key=lambda r: r["neighbors"])
-        axes[1].plot([r["neighbors"] for r in ks], [lo(r, "ms_spatial") for r in ks], marker="o", color=COLORS[m], label=m)
-        axes[1].plot([r["neighbors"] for r in ks], [r["ms_spatial"] for r in ks], ls=":", color=COLORS[m], alpha=0.6)
+        nk = [n for n in nk_series if n["method"] == m]
+        if nk:
+            n = nk[0]
+            axes[1].plot(n["k"], n["profile"], marker="o", color=COLORS[m], label="%s (R^2 %.2f)" % (m, n["r2"] or 0.0))
+            axes[1].plot(n["k"], n["median"], ls=":", color=COLORS[m], alpha=0.6)
+        elif not nk_series:
+            ks = sorted([r for r in rs if r["pixels"] == base_px and r["vpls"] == vmode], key=lambda r: r["neighbors"])
+            axes[1].plot([r["neighbors"] for r in ks], [lo(r, "ms_spatial") for r in ks], marker="o", color=COLORS[m], label=m)
+            axes[1].plot([r["neighbors"] for r in ks], [r["ms_spatial"] for r in ks], ls=":", color=COLORS[m], alpha=0.6)
         vs = sorted([r for r in rs if r["pixels"] == base_px and r["neighbors"] == 4], key=lambda r: r["vpls"])
         axes[2].plot([r["vpls"] for r in vs], [lo(r, "ms_frame") for r in vs], marker="o", color=COLORS[m], label=m + " frame")
         axes[2].plot([r["vpls"] for r in vs], [lo(r, "ms_initial") for r in vs], marker="s", ls="--", color=COLORS[m],
                      label=m + " initial")
     axes[0].set_title("ms over pixels (k = 4)", fontsize=9)
     axes[0].set_xlabel("pixels")
-    axes[1].set_title("spatial pass ms over neighbours k (dotted: median)", fontsize=9)
+    axes[1].set_title("spatial pass ms over neighbours k (%s)" % (
+        "interleaved; solid: within-round profile, dotted: raw median" if nk_series else "dotted: median"), fontsize=9)
     axes[1].set_xlabel("k")
     axes[2].set_title("ms over the light count (k = 4)", fontsize=9)
     axes[2].set_xlabel("VPLs")
@@ -340,16 +352,18 @@ def chart_scaling(srows, base):
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
+    if nk_series:
+        axes[1].set_ylabel("ms (median over rounds)")
     fig.tight_layout()
     return _save(fig, base)
 
 
-def all_charts(rows, series, srows, pictures, folder, mode):
+def all_charts(rows, series, srows, pictures, folder, mode, nrows=()):
     b = lambda name: os.path.join(folder, "%s_%s" % (mode, name))  # noqa: E731
     files = chart_ms_vs_smape(rows, b("ms_vs_smape"))
     files += chart_smape_vs_rpp(rows, b("smape_vs_rpp"))
     files += chart_temporal(series, b("temporal"))
     files += chart_pictures(pictures, b("pictures"))
     files += chart_pictures(pictures, b("pictures_rpp2"), rpp=2.0)
-    files += chart_scaling(srows, b("scaling"))
+    files += chart_scaling(srows, b("scaling"), nrows)
     return files

@@ -69,7 +69,7 @@ def _modes():
         width=64, height=48, frames=4, warmup=1, seeds=[1], trace=16, vpls=4096,
         groups=[group(["contact", "animated"], three, [("reuse", 1.0), ("reuse", 2.0)])],
         scaling=dict(scene="contact", methods=["hybrid"], frames=3, warmup=1, vpls=4096,
-                     sizes=[(32, 24), (64, 48)], neighbors=[1, 2], vpl_counts=[4096], base=(64, 48)),
+                     sizes=[(32, 24), (64, 48)], neighbor_rounds=2, vpl_counts=[4096], base=(64, 48)),
         timing=dict(scene="contact", methods=["geometric", "hybrid"], rpps=[1.0], repeats=2, frames=4, warmup=1,
                     vpls=4096, paired=4))
     quick = dict(
@@ -83,7 +83,7 @@ def _modes():
             group(["glossy"], METHODS, [("reuse", 1.0)]),
         ],
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
-                     sizes=[(48, 27), (96, 54), (192, 108)], neighbors=[1, 2, 4, 8],
+                     sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=8,
                      vpl_counts=[1000, 100000, 1000000], base=(96, 54)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None, paired=10))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
@@ -103,7 +103,7 @@ def _modes():
             group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "rise0", "rise1.5", "rise3"]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
-                     sizes=[(80, 45), (160, 90), (320, 180)], neighbors=list(range(1, 9)),
+                     sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=40,
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(160, 90)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
                     paired=40))
@@ -116,7 +116,7 @@ def _modes():
             group(SCENES, ["pdfsim", "hybrid"], VIS_ALL, variants=[v for v in VARIANTS if v != "default"]),
         ],
         scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
-                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbors=list(range(1, 9)),
+                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=40,
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(640, 360)),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
                     warmup=16, vpls=None, paired=60))
@@ -155,19 +155,26 @@ def _main_runs(spec, scenes, methods):
 
 
 def _scaling_runs(spec, methods):
+    """Image sizes and light counts as separate runs at k = 4; the neighbours k = 1..8 timed inside
+    the base-size run (`neighbor_scaling` rounds, the sample's --neighbor-scaling-timing: every k in
+    each round of one submission, so a change of the machine's speed falls on every k alike)."""
     s = spec["scaling"]
     base_w, base_h = s["base"]
-    points = [("size", w, h, 4, s["vpls"]) for w, h in s["sizes"]]
-    points += [("neighbors", base_w, base_h, k, s["vpls"]) for k in s["neighbors"]]
-    points += [("vpls", base_w, base_h, 4, v) for v in s["vpl_counts"]]
+    points = [(w, h, s["vpls"]) for w, h in s["sizes"]]
+    if (base_w, base_h) not in s["sizes"]:
+        points.append((base_w, base_h, s["vpls"]))
+    points += [(base_w, base_h, v) for v in s["vpl_counts"]]
     out = []
     for method in s["methods"]:
         if methods and method not in methods:
             continue
-        for _, w, h, k, v in points:
-            out.append(dict(part="scaling", scene=s["scene"], method=method, variant="default", visibility="reuse",
-                            rpp=1.0, normalization="inv_m", bias_correction="off", neighbors=k, vpls=v, width=w,
-                            height=h, frames=s["frames"], warmup=s["warmup"], trace=0, seed=1))
+        for w, h, v in points:
+            run = dict(part="scaling", scene=s["scene"], method=method, variant="default", visibility="reuse",
+                       rpp=1.0, normalization="inv_m", bias_correction="off", neighbors=4, vpls=v, width=w,
+                       height=h, frames=s["frames"], warmup=s["warmup"], trace=0, seed=1)
+            if (w, h, v) == (base_w, base_h, s["vpls"]):
+                run["neighbor_scaling"] = s["neighbor_rounds"]
+            out.append(run)
     return out
 
 
@@ -220,6 +227,8 @@ def sample_args(run, reference_cache):
         a += ["--trace-reference", str(run["trace"]), "--reference-cache", reference_cache]
     if run.get("paired"):
         a += ["--paired-spatial-timing", str(run["paired"])]
+    if run.get("neighbor_scaling"):
+        a += ["--neighbor-scaling-timing", str(run["neighbor_scaling"])]
     return a + VARIANTS[run["variant"]][0]
 
 
@@ -230,5 +239,7 @@ def describe(run):
         extra += " %s/%s" % (run["normalization"], run["bias_correction"])
     if run["part"] != "main":
         extra += " k=%d vpls=%s" % (run["neighbors"], run["vpls"] or "scene")
+        if run.get("neighbor_scaling"):
+            extra += " +k=1..8 x%d" % run["neighbor_scaling"]
     return "%s%s %s %s%s %dx%d seed %d" % ("" if run["part"] == "main" else run["part"] + ": ", run["scene"], run["method"],
                                          vis, extra, run["width"], run["height"], run["seed"])

@@ -89,6 +89,8 @@ add_executable(pdfsim_vulkan_gbuffer
     params_record.cpp
     reference_cache.cpp
     trace_metrics.cpp
+    neighbor_scaling.cpp
+    interleaved_order.cpp
     run.cpp)
 target_include_directories(pdfsim_vulkan_gbuffer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${_vgb_shader_dir}")
 target_link_libraries(pdfsim_vulkan_gbuffer PRIVATE

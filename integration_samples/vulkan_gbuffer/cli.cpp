@@ -41,6 +41,9 @@ const char* usage_text() {
            "  --paired-spatial-timing N  after the last frame, time the spatial pass N times with the run's\n"
            "                        parameters and N times with the geometric heuristic, interleaved in one\n"
            "                        submission on the same inputs (1..1000; record.json \"paired_spatial\")\n"
+           "  --neighbor-scaling-timing R  after the last frame, time the spatial pass at k = 1..8\n"
+           "                        neighbours, R rounds interleaved in one submission on the same inputs\n"
+           "                        (1..1000; record.json \"neighbor_scaling\")\n"
            "Variant knobs (each sets one PdfsimParams field; default: pdfsim_params_default(), pdfsim/params.h):\n"
            "  --hybrid-count C      lobe|reservoir: the count driving the hybrid blend; default lobe\n"
            "  --n0 F                hybrid_count_scale N0 (frames or candidates), > 0 and <= 1e6; default 4\n"
@@ -163,6 +166,7 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--acceptance") o.acceptance = one_of(a, value(), {"soft", "hard"});
         else if (a == "--estimator-sample") o.estimator_sample = one_of(a, value(), {"shared", "independent"});
         else if (a == "--paired-spatial-timing") o.paired_spatial_timing = static_cast<uint32_t>(parse_int(a, value(), 1, 1000));
+        else if (a == "--neighbor-scaling-timing") o.neighbor_scaling_timing = static_cast<uint32_t>(parse_int(a, value(), 1, 1000));
         else if (a == "--trace-reference") o.trace_reference = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
         else if (a == "--reference-cache") {
             o.reference_cache = value();
@@ -177,6 +181,8 @@ Options parse_command_line(int argc, char** argv) {
         throw UsageError("--shadow-rays ray-query: glslang's HLSL front end has no RayQuery; use --shader-lang dxc or glsl");
     if (o.paired_spatial_timing > 0 && o.reference)
         throw UsageError("--paired-spatial-timing: cannot be combined with --reference (it times ReSTIR's spatial pass)");
+    if (o.neighbor_scaling_timing > 0 && o.reference)
+        throw UsageError("--neighbor-scaling-timing: cannot be combined with --reference (it times ReSTIR's spatial pass)");
     if (!o.reference_cache.empty() && o.trace_reference == 0) throw UsageError("--reference-cache: needs --trace-reference N");
     return o;
 }

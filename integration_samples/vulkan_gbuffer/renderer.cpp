@@ -2,6 +2,8 @@
 // one frame (barriers between the passes), timestamps, read-back, teardown.
 #include "renderer.hpp"
 
+#include "interleaved_order.hpp"
+
 #include "scene.hpp"
 
 #include "gbuffer_layout.h"
@@ -9,6 +11,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 namespace vgb {
 
@@ -76,8 +79,8 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
     // (each with its FrameContext::params), bound at a dynamic offset.
     const VkDeviceSize align = std::max<VkDeviceSize>(1, ctx_.props.limits.minStorageBufferOffsetAlignment);
     constants_stride_ = (sizeof(VgbFrameConstants) + align - 1) / align * align;
-    // One more block after the passes' for time_spatial_pair's second parameter set.
-    buffers_[VGB_B_FRAME] = ctx_.create_buffer((kPassCount + 1) * constants_stride_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    // kMaxTimedSets more blocks after the passes' for time_spatial_sets' parameter sets.
+    buffers_[VGB_B_FRAME] = ctx_.create_buffer((kPassCount + kMaxTimedSets) * constants_stride_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     // History starts empty: zero reservoirs and lobe states unpack as "no sample" (reservoir.h,
     // direction_estimator.h), and the first frame has no valid history anyway.
     VkCommandBuffer cmd = ctx_.begin_commands();
@@ -500,29 +503,31 @@ void Renderer::render(const VgbFrameConstants& c, const FrameContext& frame, boo
     finish(cmd, passes);
 }
 
-std::vector<std::array<double, 2>> Renderer::time_spatial_pair(const VgbFrameConstants& c, const FrameContext& frame,
-                                                              const PdfsimParams& other, uint32_t pairs) {
-    std::vector<std::array<double, 2>> out;
-    if (!ctx_.timestamps || pairs == 0) return out;
+std::vector<std::vector<double>> Renderer::time_spatial_sets(const VgbFrameConstants& c, const FrameContext& frame,
+                                                             const std::vector<PdfsimParams>& sets, uint32_t rounds) {
+    std::vector<std::vector<double>> out;
+    const uint32_t n = static_cast<uint32_t>(sets.size());
+    if (!ctx_.timestamps || rounds == 0 || n == 0) return out;
+    if (n > kMaxTimedSets) throw std::runtime_error("time_spatial_sets: more than kMaxTimedSets parameter sets");
+    const uint32_t dispatches = n * rounds;
     VkQueryPool pool = VK_NULL_HANDLE;
     VkQueryPoolCreateInfo qci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qci.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qci.queryCount = 4 * pairs;
+    qci.queryCount = 2 * dispatches;
     VGB_VK(vkCreateQueryPool(ctx_.device, &qci, nullptr, &pool));
     VkCommandBuffer cmd = ctx_.begin_commands();
     begin_frame(cmd, c, frame);  // the passes' blocks as the last frame had them
-    VgbFrameConstants k = c;
-    k.params = other;
-    std::memcpy(static_cast<char*>(buffers_[VGB_B_FRAME].mapped) + kPassCount * constants_stride_, &k, sizeof(k));
-    vkCmdResetQueryPool(cmd, pool, 0, 4 * pairs);
+    for (uint32_t s = 0; s < n; ++s) {
+        VgbFrameConstants k = c;
+        k.params = sets[s];
+        std::memcpy(static_cast<char*>(buffers_[VGB_B_FRAME].mapped) + (kPassCount + s) * constants_stride_, &k, sizeof(k));
+    }
+    vkCmdResetQueryPool(cmd, pool, 0, 2 * dispatches);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_[kPassSpatial]);
-    for (uint32_t i = 0; i < pairs; ++i)
-        for (uint32_t j = 0; j < 2; ++j) {
-            // Pair i runs (frame's, other) when i is even, (other, frame's) when odd, so neither
-            // set always runs second (warm caches, a core freed by the first).
-            const bool run_other = (j == 1) != (i % 2 == 1);
-            const uint32_t offset = static_cast<uint32_t>((run_other ? kPassCount : kPassSpatial) * constants_stride_);
-            const uint32_t q = 4 * i + 2 * (run_other ? 1u : 0u);
+    for (uint32_t i = 0; i < rounds; ++i)
+        for (uint32_t s : interleaved_order(n, i)) {
+            const uint32_t offset = static_cast<uint32_t>((kPassCount + s) * constants_stride_);
+            const uint32_t q = 2 * (n * i + s);
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 1, &sets_[last_set_], 1, &offset);
             vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool, q);
             vkCmdDispatch(cmd, (cfg_.width + kGroup - 1) / kGroup, (cfg_.height + kGroup - 1) / kGroup, 1);
@@ -532,13 +537,25 @@ std::vector<std::array<double, 2>> Renderer::time_spatial_pair(const VgbFrameCon
             vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool, q + 1);
         }
     ctx_.submit_and_wait(cmd);
-    std::vector<uint64_t> t(4 * size_t(pairs), 0);
-    VGB_VK(vkGetQueryPoolResults(ctx_.device, pool, 0, 4 * pairs, t.size() * sizeof(uint64_t), t.data(), sizeof(uint64_t),
-                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    std::vector<uint64_t> t(2 * size_t(dispatches), 0);
+    VGB_VK(vkGetQueryPoolResults(ctx_.device, pool, 0, 2 * dispatches, t.size() * sizeof(uint64_t), t.data(),
+                                 sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     vkDestroyQueryPool(ctx_.device, pool, nullptr);
-    for (uint32_t i = 0; i < pairs; ++i)
-        out.push_back({double(t[4 * i + 1] - t[4 * i]) * ctx_.timestamp_period_ns * 1e-6,
-                       double(t[4 * i + 3] - t[4 * i + 2]) * ctx_.timestamp_period_ns * 1e-6});
+    for (uint32_t i = 0; i < rounds; ++i) {
+        std::vector<double> row(n);
+        for (uint32_t s = 0; s < n; ++s) {
+            const size_t q = 2 * (size_t(n) * i + s);
+            row[s] = double(t[q + 1] - t[q]) * ctx_.timestamp_period_ns * 1e-6;
+        }
+        out.push_back(std::move(row));
+    }
+    return out;
+}
+
+std::vector<std::array<double, 2>> Renderer::time_spatial_pair(const VgbFrameConstants& c, const FrameContext& frame,
+                                                              const PdfsimParams& other, uint32_t pairs) {
+    std::vector<std::array<double, 2>> out;
+    for (const auto& r : time_spatial_sets(c, frame, {frame.params(Pass::spatial), other}, pairs)) out.push_back({r[0], r[1]});
     return out;
 }
 

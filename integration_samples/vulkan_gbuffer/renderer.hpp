@@ -37,6 +37,11 @@ struct SceneStaticData;
 struct SceneFrameData;
 
 enum PassId { kPassGbuffer, kPassInitial, kPassTemporal, kPassSpatial, kPassShade, kPassReference, kPassCount };
+
+// Parameter sets one Renderer::time_spatial_sets call can time (a constants block each; 16 covers
+// --neighbors' range).
+constexpr uint32_t kMaxTimedSets = 16;
+
 const char* pass_name(int pass);
 
 struct RendererConfig {
@@ -79,12 +84,17 @@ public:
     void render(const VgbFrameConstants& c, const FrameContext& frame, bool restir);
     // One reference dispatch (c.reference.x/y: sample range) at the G-buffer of the last render().
     void reference(const VgbFrameConstants& c, const FrameContext& frame);
-    // Paired timing of the spatial pass (--paired-spatial-timing): after the last render(), with
-    // its inputs unchanged, dispatches the spatial pass 2 x `pairs` times in one submission,
-    // alternating between the frame's parameters and `other` (the order swapped every pair), and
-    // returns each pair's {frame's ms, other's ms} from timestamps. It overwrites the final
-    // reservoirs and the debug views: call it after the outputs are read. Empty without
+    // Interleaved timing of the spatial pass: after the last render(), with its inputs unchanged,
+    // dispatches the spatial pass once per parameter set in each of `rounds` rounds, all in one
+    // submission, the sets' order per round from interleaved_order() (interleaved_order.hpp), and returns each round's
+    // milliseconds per set (out[round][set], from timestamps). What slows a shared device down
+    // during a round then falls on every set of it. At most kMaxTimedSets sets. It overwrites the
+    // final reservoirs and the debug views: call it after the outputs are read. Empty without
     // timestamp support.
+    std::vector<std::vector<double>> time_spatial_sets(const VgbFrameConstants& c, const FrameContext& frame,
+                                                       const std::vector<PdfsimParams>& sets, uint32_t rounds);
+    // --paired-spatial-timing: time_spatial_sets with the frame's spatial parameters and `other`
+    // (their order swapped every pair); each pair's {frame's ms, other's ms}.
     std::vector<std::array<double, 2>> time_spatial_pair(const VgbFrameConstants& c, const FrameContext& frame,
                                                          const PdfsimParams& other, uint32_t pairs);
     // Zeroes the reference sums.

@@ -2,6 +2,7 @@
 // reference, outputs, record.
 #include "run.hpp"
 
+#include "neighbor_scaling.hpp"
 #include "outputs.hpp"
 #include "params_record.hpp"
 #include "reference_cache.hpp"
@@ -427,6 +428,34 @@ int run(const Options& o) {
         }
     }
 
+    // ---- neighbour scaling (after the outputs, as the paired timing) ----------------------------
+    // The spatial pass at k = 1..kScalingNeighbors, interleaved round by round: how its cost grows
+    // with k, without the scatter of one run per k (docs/results.md "Scaling").
+    nlohmann::json neighbor_scaling;
+    if (o.neighbor_scaling_timing > 0 && !o.reference) {
+        std::vector<PdfsimParams> sets;
+        std::vector<uint32_t> ks;
+        for (uint32_t k = 1; k <= kScalingNeighbors; ++k) {
+            PdfsimParams p = frame.params(Pass::spatial);
+            p.spatial_samples = k;
+            sets.push_back(p);
+            ks.push_back(k);
+        }
+        const std::vector<std::vector<double>> t = renderer.time_spatial_sets(c, frame, sets, o.neighbor_scaling_timing);
+        if (!t.empty()) {
+            neighbor_scaling = neighbor_scaling_record(ks, t);
+            const auto num = [&](const char* key) {
+                return neighbor_scaling[key].is_number() ? neighbor_scaling[key].get<double>() : -1.0;
+            };
+            std::printf("neighbour scaling: spatial pass %.3f + %.3f ms per neighbour (k = 1..%u, %zu rounds), "
+                        "R^2 %.4f, largest residual %.3f ms (within-round profile)\n",
+                        num("intercept_ms"), num("per_neighbor_ms"), kScalingNeighbors, t.size(), num("r2"),
+                        num("max_residual_ms"));
+        } else {
+            std::printf("neighbour scaling: no timestamps on this device\n");
+        }
+    }
+
     // ---- rays, timings, memory ------------------------------------------------------------------
     double rays_sum = 0.0;
     for (double r : rays_per_frame) rays_sum += r;
@@ -481,6 +510,7 @@ int run(const Options& o) {
     rec["frame_ms_median"] = o.reference ? -1.0 : median(frame_times);
     rec["frame_ms"] = o.reference ? std::vector<double>() : frame_times;
     if (!paired.is_null()) rec["paired_spatial"] = paired;
+    if (!neighbor_scaling.is_null()) rec["neighbor_scaling"] = neighbor_scaling;
     if (trace) {
         nlohmann::json t = trace->to_json(o.trace_reference, o.warmup);
         t["reference_cache"] = cache->enabled() ? o.reference_cache : "";

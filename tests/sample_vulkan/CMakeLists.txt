@@ -30,6 +30,7 @@ target_compile_definitions(sample_vulkan_support PRIVATE
 
 pdfsim_add_catch_test(sample_vulkan_cli_tests LABEL cpu
     SOURCES test_cli.cpp test_trace_metrics.cpp "${_vgb_dir}/trace_metrics.cpp"
+            test_neighbor_scaling.cpp "${_vgb_dir}/neighbor_scaling.cpp" "${_vgb_dir}/interleaved_order.cpp"
             test_reference_cache.cpp "${_vgb_dir}/reference_cache.cpp"
     LIBS sample_vulkan_support vgb_scene)
 if(TARGET sample_vulkan_cli_tests)

@@ -61,6 +61,11 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--paired-spatial-timing 1001", "--paired-spatial-timing"},
         {"--paired-spatial-timing x", "--paired-spatial-timing"},
         {"--paired-spatial-timing 4 --reference", "--paired-spatial-timing"},
+        // the interleaved neighbour-scaling timing
+        {"--neighbor-scaling-timing 0", "--neighbor-scaling-timing"},
+        {"--neighbor-scaling-timing 1001", "--neighbor-scaling-timing"},
+        {"--neighbor-scaling-timing -3", "--neighbor-scaling-timing"},
+        {"--neighbor-scaling-timing 2 --reference", "--neighbor-scaling-timing"},
     };
     for (const Case& c : cases) {
         INFO("args: " << c.args);
@@ -74,7 +79,7 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
     CHECK(help.output.find("--rpp") != std::string::npos);
     for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--history-rise-ratio", "--alpha", "--beta",
                             "--acceptance", "--estimator-sample", "--trace-reference", "--reference-cache",
-                            "--paired-spatial-timing"}) {
+                            "--paired-spatial-timing", "--neighbor-scaling-timing"}) {
         INFO("--help lists " << opt);
         CHECK(help.output.find(opt) != std::string::npos);
     }

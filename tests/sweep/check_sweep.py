@@ -4,7 +4,8 @@
   finite numbers in every required column, SMAPE in [0, 2], positive milliseconds;
 - each run's SMAPE, relMSE and bias as the sweep recomputes them from the per-frame trace equal the
   sample's own trace summary (the two readings of the contract agree);
-- the timing and scaling CSVs have one row per configuration of their part; every chart exists as
+- the timing and scaling CSVs have one row per configuration of their part, the neighbours CSV
+  k = 1..8 for each method's interleaved run; every chart exists as
   PNG and SVG;
 - resume: a second call runs 0 runs and writes the same CSV byte for byte; with one record
   removed, a third call runs exactly 1;
@@ -118,6 +119,16 @@ def main():
                 ok = ok and float(r["spatial_ratio_paired_lo"]) <= float(r["spatial_ratio_paired"]) <= float(r["spatial_ratio_paired_hi"])
                 ok = ok and int(float(r["paired_pairs"])) == 2 * sweep_plan.MODES["tiny"]["timing"]["paired"]
                 check(ok, "timing row %s: paired spatial ratio inside its interval, pairs of both repeats" % r["config"])
+    # The neighbours series: 8 rows (k = 1..8) per scaling method, from its one interleaved run.
+    _, nrows = to_rows(os.path.join(args.out, "neighbors_tiny.csv"))
+    nruns = [r for r in runs if r["part"] == "scaling" and r.get("neighbor_scaling")]
+    check(len(nruns) == len(sweep_plan.MODES["tiny"]["scaling"]["methods"]), "one interleaved neighbours run per method")
+    check(sorted((r["method"], int(r["neighbors"])) for r in nrows) ==
+          sorted((r["method"], k) for r in nruns for k in range(1, 9)), "neighbours CSV: k = 1..8 per method")
+    for r in nrows:
+        ok = float(r["ms_spatial_profile"]) > 0 and math.isfinite(float(r["per_neighbor_ms"]))
+        check(ok and int(r["rounds"]) == sweep_plan.MODES["tiny"]["scaling"]["neighbor_rounds"],
+              "neighbours row %s k=%s: positive profile, a line, the planned rounds" % (r["method"], r["neighbors"]))
     for name in CHARTS:
         for ext, magic in (("png", b"\x89PNG"), ("svg", b"<?xml")):
             p = os.path.join(args.out, "charts", "tiny_%s.%s" % (name, ext))

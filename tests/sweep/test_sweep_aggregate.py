@@ -242,6 +242,44 @@ class TargetsTest(unittest.TestCase):
         self.assertIn("Null check", md)
         self.assertIn("1.001 [0.990, 1.012]", md)
 
+    def test_neighbor_scaling_one_run_per_method(self):
+        # The k series is timed inside the base-size scaling run of each method (no run per k), and
+        # only there the sample gets --neighbor-scaling-timing.
+        for mode in ("tiny", "quick", "study", "full"):
+            spec = plan.MODES[mode]["scaling"]
+            runs = [r for r in plan.plan(mode) if r["part"] == "scaling"]
+            inter = [r for r in runs if r.get("neighbor_scaling")]
+            self.assertEqual(sorted(r["method"] for r in inter), sorted(spec["methods"]), mode)
+            self.assertEqual({r["neighbors"] for r in runs}, {4}, mode)
+            for r in inter:
+                self.assertEqual((r["width"], r["height"]), spec["base"], mode)
+            for r in plan.plan(mode):
+                a = plan.sample_args(r, "/c")
+                self.assertEqual("--neighbor-scaling-timing" in a, bool(r.get("neighbor_scaling")), mode)
+
+    def test_neighbor_rows_and_target(self):
+        ns = dict(rounds=5, neighbors=[1, 2, 3], ms_profile=[10.0, 10.5, 11.0], ms_median=[10.1, 10.4, 11.2],
+                  intercept_ms=9.5, per_neighbor_ms=0.5, r2=0.97, max_residual_ms=0.01, max_residual_fraction=0.01,
+                  per_neighbor_fraction=0.5 / 9.5, per_neighbor_fraction_ci95=[0.04, 0.06])
+        recs = [dict(record([0.5] * 4), neighbor_scaling=ns), record([0.5] * 4)]
+        runs = [run(part="scaling", trace=0, neighbor_scaling=5), run(part="scaling", trace=0, width=16)]
+        rows = agg.neighbor_rows(list(zip(runs, recs)))
+        self.assertEqual([r["neighbors"] for r in rows], [1, 2, 3])  # the record without the field adds none
+        self.assertEqual([r["ms_spatial_profile"] for r in rows], [10.0, 10.5, 11.0])
+        self.assertEqual(rows[2]["ms_spatial_median"], 11.2)
+        self.assertEqual((rows[0]["per_neighbor_fraction_lo"], rows[0]["per_neighbor_fraction_hi"]), (0.04, 0.06))
+        self.assertEqual(rows[0]["pixels"], 64)
+        # Through the CSV and into the targets: the run's own numbers and the R^2 verdict.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "n.csv")
+            agg.write_csv(path, rows, agg.NEIGHBOR_COLUMNS)
+            back = agg.read_csv(path)
+        md = targets.markdown([], [], [], back)
+        self.assertIn("9.50 + 0.500 k ms, R^2 0.970", md)
+        self.assertIn("5.3 % of the pass without neighbours [4.0 %, 6.0 %]; linear", md)
+        curved = [dict(r, r2=0.9) for r in back]
+        self.assertIn("not linear by that reading", targets.markdown([], [], [], curved))
+
     def test_verdict(self):
         self.assertEqual(targets._verdict(0.5, 0.55), "met")
         self.assertTrue(targets._verdict(0.66, 0.55).startswith("missed by 0.11"))
