@@ -12,7 +12,7 @@ each record names the binary by its SHA-1 in "sweep"), then writes
   OUT/timing_<mode>.csv    frame times of geometric, pdfsim and hybrid at equal rpp, repeated and
                            interleaved (the frame-time ratios are read from it)
   OUT/scaling_<mode>.csv   timings over image size and light count (separate runs)
-  OUT/neighbors_<mode>.csv the spatial pass over k = 1..8 neighbours, timed interleaved inside
+  OUT/neighbors_<mode>.csv the spatial pass over k = 0..8 neighbours, timed interleaved inside
                            one run per method (the sample's --neighbor-scaling-timing)
   OUT/targets_<mode>.md    issue 7's targets against the measured values
   charts                   docs/results/<mode>_*.png|svg when OUT is the repository's results/,

@@ -41,7 +41,7 @@ SCALING_COLUMNS = ["part", "scene", "method", "rpp", "width", "height", "pixels"
                    "device", "ms_frame", "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min"] + \
                   ["ms_" + p for p in sweep_plan.PASSES] + ["ms_%s_min" % p for p in sweep_plan.PASSES] + \
                   PAIRED_COLUMNS + ["rpp_traced", "load1", "others_cores", "config"]
-# The neighbours series: one row per k of each scaling run that timed k = 1..8 interleaved (the
+# The neighbours series: one row per k of each scaling run that timed k = 0..8 interleaved (the
 # sample's record "neighbor_scaling", integration_samples/vulkan_gbuffer/neighbor_scaling.hpp):
 # ms_spatial_profile = the within-round profile at the median round's level, ms_spatial_median =
 # the raw median over rounds; the run's line through the profile (intercept_ms + per_neighbor_ms k,
@@ -268,10 +268,12 @@ def series(runs_and_records):
 
 def scaling_rows(runs_and_records):
     """One row per measured point: runs whose configurations differ only in naming the scene's own
-    light count (vpls None) or not are the same point and are pooled."""
+    light count (vpls None) or not, or in timing the neighbours series after their frames
+    (neighbor_scaling), are the same point and are pooled."""
     merged = {}
     for run, rec in runs_and_records:
         cfg = dict(sweep_plan.config_of(run), vpls=rec.get("vpls", run["vpls"]))
+        cfg.pop("neighbor_scaling", None)
         merged.setdefault(sweep_plan.config_key(cfg), []).append((dict(cfg, seed=run["seed"]), rec))
     rows = []
     for pairs in merged.values():

@@ -155,7 +155,7 @@ def _main_runs(spec, scenes, methods):
 
 
 def _scaling_runs(spec, methods):
-    """Image sizes and light counts as separate runs at k = 4; the neighbours k = 1..8 timed inside
+    """Image sizes and light counts as separate runs at k = 4; the neighbours k = 0..8 timed inside
     the base-size run (`neighbor_scaling` rounds, the sample's --neighbor-scaling-timing: every k in
     each round of one submission, so a change of the machine's speed falls on every k alike)."""
     s = spec["scaling"]
@@ -240,6 +240,6 @@ def describe(run):
     if run["part"] != "main":
         extra += " k=%d vpls=%s" % (run["neighbors"], run["vpls"] or "scene")
         if run.get("neighbor_scaling"):
-            extra += " +k=1..8 x%d" % run["neighbor_scaling"]
+            extra += " +k=0..8 x%d" % run["neighbor_scaling"]
     return "%s%s %s %s%s %dx%d seed %d" % ("" if run["part"] == "main" else run["part"] + ": ", run["scene"], run["method"],
                                          vis, extra, run["width"], run["height"], run["seed"])

@@ -182,7 +182,7 @@ NEIGHBOR_R2_GOAL = 0.95
 
 
 def neighbors(nrows):
-    """Per method (its first configuration and seed): the interleaved k = 1..8 series of the
+    """Per method (its first configuration and seed): the interleaved k = 0..8 series of the
     neighbours CSV and the run's own line through it."""
     out = []
     for m in dict.fromkeys(r["method"] for r in nrows):
@@ -281,7 +281,7 @@ def markdown(rows, srows, trows=(), nrows=()):
                 ", ".join("%.2f" % i for _, _, i in s["vpls"]), lo[0], hi[0], hi[1] / lo[1]))
     ns = neighbors(nrows)
     if ns:
-        L += ["", "Neighbours, timed interleaved (the sample's --neighbor-scaling-timing: every k = 1..8 in each round",
+        L += ["", "Neighbours, timed interleaved (the sample's --neighbor-scaling-timing: every k = 0..8 in each round",
               "of one submission; the profile takes each round's level out, so a change of the machine's speed",
               "does not bend it). Goal read as: a line in k explains >= %g of the profile's variance (R^2)." % NEIGHBOR_R2_GOAL, ""]
         for n in ns:

@@ -41,7 +41,7 @@ const char* usage_text() {
            "  --paired-spatial-timing N  after the last frame, time the spatial pass N times with the run's\n"
            "                        parameters and N times with the geometric heuristic, interleaved in one\n"
            "                        submission on the same inputs (1..1000; record.json \"paired_spatial\")\n"
-           "  --neighbor-scaling-timing R  after the last frame, time the spatial pass at k = 1..8\n"
+           "  --neighbor-scaling-timing R  after the last frame, time the spatial pass at k = 0..8\n"
            "                        neighbours, R rounds interleaved in one submission on the same inputs\n"
            "                        (1..1000; record.json \"neighbor_scaling\")\n"
            "Variant knobs (each sets one PdfsimParams field; default: pdfsim_params_default(), pdfsim/params.h):\n"

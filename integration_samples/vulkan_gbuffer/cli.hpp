@@ -61,7 +61,7 @@ struct Options {
     // --paired-spatial-timing N: 0 = off; N pairs of spatial-pass dispatches (the run's parameters,
     // the geometric heuristic) after the last frame (Renderer::time_spatial_pair).
     uint32_t paired_spatial_timing = 0;
-    // --neighbor-scaling-timing R: 0 = off; R rounds of the spatial pass at k = 1..8 neighbours
+    // --neighbor-scaling-timing R: 0 = off; R rounds of the spatial pass at k = 0..8 neighbours
     // after the last frame (Renderer::time_spatial_sets, neighbor_scaling.hpp).
     uint32_t neighbor_scaling_timing = 0;
     bool help = false;

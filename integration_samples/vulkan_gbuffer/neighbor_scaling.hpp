@@ -1,5 +1,5 @@
 // neighbor_scaling.hpp - the record of --neighbor-scaling-timing R: the spatial pass timed at
-// k = 1 .. kScalingNeighbors neighbours, interleaved in one submission (Renderer::time_spatial_sets),
+// k = 0 .. kScalingNeighbors neighbours, interleaved in one submission (Renderer::time_spatial_sets),
 // and how well a straight line in k describes it (issue 7: "cost should grow linearly in
 // neighbours"). Separate runs per k on a shared CPU device scatter by more than one neighbour costs
 // (docs/results.md "Scaling"); interleaved, every k of a round shares what slows the device down.
@@ -14,7 +14,8 @@
 
 namespace vgb {
 
-// The largest k timed: the issue's range 1..8 (the sample's --neighbors allows 0..16).
+// The largest k timed: the issue asks for 1..8 (the sample's --neighbors allows 0..16); k = 0,
+// the pass without neighbours, is timed with them.
 constexpr uint32_t kScalingNeighbors = 8;
 
 // neighbors[i]: the k of set i; ms[round][i]: its spatial-pass milliseconds in that round (every

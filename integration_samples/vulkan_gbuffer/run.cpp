@@ -429,13 +429,14 @@ int run(const Options& o) {
     }
 
     // ---- neighbour scaling (after the outputs, as the paired timing) ----------------------------
-    // The spatial pass at k = 1..kScalingNeighbors, interleaved round by round: how its cost grows
-    // with k, without the scatter of one run per k (docs/results.md "Scaling").
+    // The spatial pass at k = 0..kScalingNeighbors, interleaved round by round: how its cost grows
+    // with k, without the scatter of one run per k (docs/results.md "Scaling"); k = 0 is the pass
+    // without neighbours, what the line's intercept estimates.
     nlohmann::json neighbor_scaling;
     if (o.neighbor_scaling_timing > 0 && !o.reference) {
         std::vector<PdfsimParams> sets;
         std::vector<uint32_t> ks;
-        for (uint32_t k = 1; k <= kScalingNeighbors; ++k) {
+        for (uint32_t k = 0; k <= kScalingNeighbors; ++k) {
             PdfsimParams p = frame.params(Pass::spatial);
             p.spatial_samples = k;
             sets.push_back(p);
@@ -447,7 +448,7 @@ int run(const Options& o) {
             const auto num = [&](const char* key) {
                 return neighbor_scaling[key].is_number() ? neighbor_scaling[key].get<double>() : -1.0;
             };
-            std::printf("neighbour scaling: spatial pass %.3f + %.3f ms per neighbour (k = 1..%u, %zu rounds), "
+            std::printf("neighbour scaling: spatial pass %.3f + %.3f ms per neighbour (k = 0..%u, %zu rounds), "
                         "R^2 %.4f, largest residual %.3f ms (within-round profile)\n",
                         num("intercept_ms"), num("per_neighbor_ms"), kScalingNeighbors, t.size(), num("r2"),
                         num("max_residual_ms"));

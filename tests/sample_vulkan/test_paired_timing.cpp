@@ -1,6 +1,6 @@
 // test_paired_timing.cpp - the interleaved timings after the last frame, on the same inputs in one
 // submission: --paired-spatial-timing N (issue 7's frame-time ratio: the spatial pass against the
-// geometric heuristic's, N pairs) and --neighbor-scaling-timing R (the spatial pass at k = 1..8
+// geometric heuristic's, N pairs) and --neighbor-scaling-timing R (the spatial pass at k = 0..8
 // neighbours, R rounds). What can be asserted without timing anything: the records hold N pairs
 // and R rounds of positive milliseconds, a ratio inside its own interval, a line through the
 // profile; the outputs are those of the same run without the options (the timings run after they
@@ -47,10 +47,10 @@ TEST_CASE("sample_vulkan: --paired-spatial-timing and --neighbor-scaling-timing 
     REQUIRE(b.contains("neighbor_scaling"));
     const nlohmann::json& n = b["neighbor_scaling"];
     CHECK(n["rounds"].get<int>() == 3);
-    CHECK(n["neighbors"] == nlohmann::json({1, 2, 3, 4, 5, 6, 7, 8}));
-    REQUIRE(n["ms"].size() == 8);
-    REQUIRE(n["ms_profile"].size() == 8);
-    for (size_t k = 0; k < 8; ++k) {
+    CHECK(n["neighbors"] == nlohmann::json({0, 1, 2, 3, 4, 5, 6, 7, 8}));
+    REQUIRE(n["ms"].size() == 9);
+    REQUIRE(n["ms_profile"].size() == 9);
+    for (size_t k = 0; k < 9; ++k) {
         REQUIRE(n["ms"][k].size() == 3);
         for (const auto& v : n["ms"][k]) CHECK(v.get<double>() > 0.0);
         CHECK(n["ms_profile"][k].get<double>() > 0.0);

@@ -5,7 +5,7 @@
 - each run's SMAPE, relMSE and bias as the sweep recomputes them from the per-frame trace equal the
   sample's own trace summary (the two readings of the contract agree);
 - the timing and scaling CSVs have one row per configuration of their part, the neighbours CSV
-  k = 1..8 for each method's interleaved run; every chart exists as
+  k = 0..8 for each method's interleaved run; every chart exists as
   PNG and SVG;
 - resume: a second call runs 0 runs and writes the same CSV byte for byte; with one record
   removed, a third call runs exactly 1;
@@ -119,12 +119,12 @@ def main():
                 ok = ok and float(r["spatial_ratio_paired_lo"]) <= float(r["spatial_ratio_paired"]) <= float(r["spatial_ratio_paired_hi"])
                 ok = ok and int(float(r["paired_pairs"])) == 2 * sweep_plan.MODES["tiny"]["timing"]["paired"]
                 check(ok, "timing row %s: paired spatial ratio inside its interval, pairs of both repeats" % r["config"])
-    # The neighbours series: 8 rows (k = 1..8) per scaling method, from its one interleaved run.
+    # The neighbours series: 9 rows (k = 0..8) per scaling method, from its one interleaved run.
     _, nrows = to_rows(os.path.join(args.out, "neighbors_tiny.csv"))
     nruns = [r for r in runs if r["part"] == "scaling" and r.get("neighbor_scaling")]
     check(len(nruns) == len(sweep_plan.MODES["tiny"]["scaling"]["methods"]), "one interleaved neighbours run per method")
     check(sorted((r["method"], int(r["neighbors"])) for r in nrows) ==
-          sorted((r["method"], k) for r in nruns for k in range(1, 9)), "neighbours CSV: k = 1..8 per method")
+          sorted((r["method"], k) for r in nruns for k in range(0, 9)), "neighbours CSV: k = 0..8 per method")
     for r in nrows:
         ok = float(r["ms_spatial_profile"]) > 0 and math.isfinite(float(r["per_neighbor_ms"]))
         check(ok and int(r["rounds"]) == sweep_plan.MODES["tiny"]["scaling"]["neighbor_rounds"],
