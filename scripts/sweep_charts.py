@@ -328,9 +328,13 @@ def chart_scaling(srows, base, nrows=()):
         axes[0].plot(x, [lo(r, "ms_frame") for r in size], marker="s", ls="--", color=COLORS[m], label=m + " frame")
         nk = [n for n in nk_series if n["method"] == m]
         if nk:
+            # Relative to the same run's first k (0: the pass without neighbours): separate runs sit at
+            # the machine's speed of their own minute, so only their shapes compare.
             n = nk[0]
-            axes[1].plot(n["k"], n["profile"], marker="o", color=COLORS[m], label="%s (R^2 %.2f)" % (m, n["r2"] or 0.0))
-            axes[1].plot(n["k"], n["median"], ls=":", color=COLORS[m], alpha=0.6)
+            p0, m0 = n["profile"][0], n["median"][0]
+            axes[1].plot(n["k"], [v / p0 for v in n["profile"]], marker="o", color=COLORS[m],
+                         label="%s (R^2 %.3f)" % (m, n["r2"] or 0.0))
+            axes[1].plot(n["k"], [v / m0 for v in n["median"]], ls=":", color=COLORS[m], alpha=0.6)
         elif not nk_series:
             ks = sorted([r for r in rs if r["pixels"] == base_px and r["vpls"] == vmode], key=lambda r: r["neighbors"])
             axes[1].plot([r["neighbors"] for r in ks], [lo(r, "ms_spatial") for r in ks], marker="o", color=COLORS[m], label=m)
@@ -341,8 +345,8 @@ def chart_scaling(srows, base, nrows=()):
                      label=m + " initial")
     axes[0].set_title("ms over pixels (k = 4)", fontsize=9)
     axes[0].set_xlabel("pixels")
-    axes[1].set_title("spatial pass ms over neighbours k (%s)" % (
-        "interleaved; solid: within-round profile, dotted: raw median" if nk_series else "dotted: median"), fontsize=9)
+    axes[1].set_title("spatial pass over neighbours k (%s)" % (
+        "interleaved; dotted: raw medians" if nk_series else "dotted: median"), fontsize=9)
     axes[1].set_xlabel("k")
     axes[2].set_title("ms over the light count (k = 4)", fontsize=9)
     axes[2].set_xlabel("VPLs")
@@ -353,7 +357,8 @@ def chart_scaling(srows, base, nrows=()):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     if nk_series:
-        axes[1].set_ylabel("ms (median over rounds)")
+        axes[1].set_ylabel("spatial ms / its ms at k = %d (same run)" % nk_series[0]["k"][0])
+        axes[1].set_ylim(bottom=0.95 * min(min(v / n["profile"][0] for v in n["profile"]) for n in nk_series))
     fig.tight_layout()
     return _save(fig, base)
 

@@ -283,7 +283,9 @@ def markdown(rows, srows, trows=(), nrows=()):
     if ns:
         L += ["", "Neighbours, timed interleaved (the sample's --neighbor-scaling-timing: every k = 0..8 in each round",
               "of one submission; the profile takes each round's level out, so a change of the machine's speed",
-              "does not bend it). Goal read as: a line in k explains >= %g of the profile's variance (R^2)." % NEIGHBOR_R2_GOAL, ""]
+              "does not bend it). Goal read as: a line in k explains >= %g of the profile's variance (R^2)." % NEIGHBOR_R2_GOAL,
+              "The methods' runs are separate processes, each at the machine's speed of its own minute: compare",
+              "their shapes (the share one neighbour adds), not their levels.", ""]
         for n in ns:
             f, lo, hi = n["fraction"]
             L.append("- %s at %dx%d, %s rounds: spatial ms over k = %s: %s (raw medians %s); line %s + %s k ms, R^2 %s, "
