@@ -83,7 +83,7 @@ def _modes():
             group(["glossy"], METHODS, [("reuse", 1.0)]),
         ],
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
-                     sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=8,
+                     sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=18,
                      vpl_counts=[1000, 100000, 1000000], base=(96, 54)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None, paired=10))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
@@ -103,7 +103,7 @@ def _modes():
             group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "rise0", "rise1.5", "rise3"]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
-                     sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=40,
+                     sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36,
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(160, 90)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
                     paired=40))
@@ -116,7 +116,7 @@ def _modes():
             group(SCENES, ["pdfsim", "hybrid"], VIS_ALL, variants=[v for v in VARIANTS if v != "default"]),
         ],
         scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
-                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=40,
+                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=36,
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(640, 360)),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
                     warmup=16, vpls=None, paired=60))
@@ -156,8 +156,9 @@ def _main_runs(spec, scenes, methods):
 
 def _scaling_runs(spec, methods):
     """Image sizes and light counts as separate runs at k = 4; the neighbours k = 0..8 timed inside
-    the base-size run (`neighbor_scaling` rounds, the sample's --neighbor-scaling-timing: every k in
-    each round of one submission, so a change of the machine's speed falls on every k alike)."""
+    the base-size run (`neighbor_rounds` rounds, the sample's --neighbor-scaling-timing: every k in
+    each round of one submission, so a change of the machine's speed falls on every k alike; a
+    multiple of 18 rounds is a whole balanced design for the 9 values of k)."""
     s = spec["scaling"]
     base_w, base_h = s["base"]
     points = [(w, h, s["vpls"]) for w, h in s["sizes"]]
