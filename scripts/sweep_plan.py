@@ -103,7 +103,7 @@ def _modes():
             group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "rise0", "rise1.5", "rise3"]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
-                     sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36,
+                     sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36, repeats=3,
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(160, 90)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
                     paired=40))
@@ -116,7 +116,7 @@ def _modes():
             group(SCENES, ["pdfsim", "hybrid"], VIS_ALL, variants=[v for v in VARIANTS if v != "default"]),
         ],
         scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
-                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=36,
+                     sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=36, repeats=3,
                      vpl_counts=[1000, 10000, 100000, 1000000], base=(640, 360)),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
                     warmup=16, vpls=None, paired=60))
@@ -155,10 +155,13 @@ def _main_runs(spec, scenes, methods):
 
 
 def _scaling_runs(spec, methods):
-    """Image sizes and light counts as separate runs at k = 4; the neighbours k = 0..8 timed inside
-    the base-size run (`neighbor_rounds` rounds, the sample's --neighbor-scaling-timing: every k in
-    each round of one submission, so a change of the machine's speed falls on every k alike; a
-    multiple of 18 rounds is a whole balanced design for the 9 values of k)."""
+    """Image sizes and light counts as separate runs at k = 4, `repeats` times (seed = repeat; the
+    repeat outermost, so that a slow spell of a shared machine falls on one repeat of every point,
+    not on every repeat of one point; the rows pool the repeats' frames). The neighbours k = 0..8
+    are timed inside the first repeat's base-size run (`neighbor_rounds` rounds, the sample's
+    --neighbor-scaling-timing: every k in each round of one submission, so a change of the
+    machine's speed falls on every k alike; a multiple of 18 rounds is a whole balanced design for
+    the 9 values of k)."""
     s = spec["scaling"]
     base_w, base_h = s["base"]
     points = [(w, h, s["vpls"]) for w, h in s["sizes"]]
@@ -166,16 +169,17 @@ def _scaling_runs(spec, methods):
         points.append((base_w, base_h, s["vpls"]))
     points += [(base_w, base_h, v) for v in s["vpl_counts"]]
     out = []
-    for method in s["methods"]:
-        if methods and method not in methods:
-            continue
-        for w, h, v in points:
-            run = dict(part="scaling", scene=s["scene"], method=method, variant="default", visibility="reuse",
-                       rpp=1.0, normalization="inv_m", bias_correction="off", neighbors=4, vpls=v, width=w,
-                       height=h, frames=s["frames"], warmup=s["warmup"], trace=0, seed=1)
-            if (w, h, v) == (base_w, base_h, s["vpls"]):
-                run["neighbor_scaling"] = s["neighbor_rounds"]
-            out.append(run)
+    for rep in range(1, s.get("repeats", 1) + 1):
+        for method in s["methods"]:
+            if methods and method not in methods:
+                continue
+            for w, h, v in points:
+                run = dict(part="scaling", scene=s["scene"], method=method, variant="default", visibility="reuse",
+                           rpp=1.0, normalization="inv_m", bias_correction="off", neighbors=4, vpls=v, width=w,
+                           height=h, frames=s["frames"], warmup=s["warmup"], trace=0, seed=rep)
+                if rep == 1 and (w, h, v) == (base_w, base_h, s["vpls"]):
+                    run["neighbor_scaling"] = s["neighbor_rounds"]
+                out.append(run)
     return out
 
 

@@ -257,6 +257,18 @@ class TargetsTest(unittest.TestCase):
                 a = plan.sample_args(r, "/c")
                 self.assertEqual("--neighbor-scaling-timing" in a, bool(r.get("neighbor_scaling")), mode)
 
+    def test_scaling_repeats_interleaved(self):
+        # study: every size and light-count point 3 times (seed = repeat), the repeat outermost.
+        spec = plan.MODES["study"]["scaling"]
+        runs = [r for r in plan.plan("study") if r["part"] == "scaling"]
+        seeds = [r["seed"] for r in runs]
+        self.assertEqual(seeds, sorted(seeds))  # all of repeat 1, then all of repeat 2, ...
+        points = {}
+        for r in runs:
+            points.setdefault((r["method"], r["width"], r["height"], r["vpls"]), set()).add(r["seed"])
+        self.assertEqual({frozenset(v) for v in points.values()}, {frozenset(range(1, spec["repeats"] + 1))})
+        self.assertEqual({r["seed"] for r in runs if r.get("neighbor_scaling")}, {1})
+
     def test_neighbor_rows_and_target(self):
         ns = dict(rounds=5, neighbors=[1, 2, 3], ms_profile=[10.0, 10.5, 11.0], ms_median=[10.1, 10.4, 11.2],
                   intercept_ms=9.5, per_neighbor_ms=0.5, r2=0.97, max_residual_ms=0.01, max_residual_fraction=0.01,
