@@ -10,8 +10,9 @@ charts/ folder):
   devices_<mode>.md                   per device: the frame-time ratios pdfsim/geometric and
                                       hybrid/geometric at equal rpp (from the interleaved timing runs,
                                       timing_<mode>.csv, their paired spatial-pass timing, and from
-                                      the sweep rows), and how far the
-                                      devices' SMAPE of the same configuration lie apart
+                                      the sweep rows), how far the devices' SMAPE of the
+                                      same configuration lie apart, and the spatial pass over
+                                      k = 0..8 neighbours where a folder has neighbors_<mode>.csv
 A device is named by its records (OUT/runs/*.json: device, driver, shadow rays), or by --labels.
 
   scripts/sweep_devices.py --mode quick results/quick_lavapipe results/quick_h100 --charts docs/results
@@ -29,6 +30,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sweep_aggregate  # noqa: E402
 import sweep_plan  # noqa: E402
+import sweep_targets  # noqa: E402
 
 STYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D"]
@@ -64,6 +66,12 @@ def load(out, mode):
     timing_path = os.path.join(out, "timing_%s.csv" % mode)
     timing = sweep_aggregate.read_csv(timing_path) if os.path.isfile(timing_path) else []
     return rows, timing
+
+
+def load_neighbors(out, mode):
+    """The neighbours series (neighbors_<mode>.csv), empty where the sweep ran without scaling."""
+    path = os.path.join(out, "neighbors_%s.csv" % mode)
+    return sweep_aggregate.read_csv(path) if os.path.isfile(path) else []
 
 
 def defaults(rows, **kw):
@@ -137,7 +145,7 @@ def chart(devices, mode, base):
     return sweep_charts._save(fig, base)
 
 
-def table(devices, mode):
+def table(devices, mode, neighbors=()):
     lines = ["# The %s sweep on %d devices (scripts/sweep_devices.py)" % (mode, len(devices)), ""]
     for d, (label, _, _) in enumerate(devices):
         lines.append("- device %d: %s" % (d + 1, label))
@@ -159,6 +167,20 @@ def table(devices, mode):
         lines.append("| %d | %.4f | %.4f |" % (len(common), max(gaps), sum(gaps) / len(gaps)))
     else:
         lines.append("| 0 | - | - |")
+    if any(neighbors):
+        lines += ["", "## Spatial pass over neighbours k (timed interleaved in one run per method)", "",
+                  "One neighbour's cost against the same run's pass without neighbours, and how well a line in k",
+                  "fits (neighbors_<mode>.csv; a device without the scaling part has no row).", "",
+                  "| device | method | size | rounds | ms at k = 0 (profile) | ms per neighbour | one neighbour [95 %] | R^2 |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for d, nrows in enumerate(neighbors):
+            for n in sweep_targets.neighbors(nrows):
+                f, lo, hi = n["fraction"]
+                lines.append("| %d | %s | %dx%d | %s | %s | %s | %s [%s, %s] | %s |" % (
+                    d + 1, n["method"], n["width"], n["height"], n["rounds"],
+                    "%.3f" % n["profile"][0] if n["profile"] and n["profile"][0] is not None else "-",
+                    "%.4f" % n["b"] if n["b"] is not None else "-", sweep_targets._pct(f), sweep_targets._pct(lo),
+                    sweep_targets._pct(hi), "%.3f" % n["r2"] if n["r2"] is not None else "-"))
     return "\n".join(lines) + "\n"
 
 
@@ -176,18 +198,19 @@ def main(argv):
     labels = a.labels.split(",") if a.labels else None
     if labels is not None and len(labels) != len(a.outs):
         ap.error("--labels: %d names for %d folders" % (len(labels), len(a.outs)))
-    devices = []
+    devices, neighbors = [], []
     for i, out in enumerate(a.outs):
         if not os.path.isdir(out):
             fail("%s is not a folder" % out)
         rows, timing = load(out, a.mode)
         devices.append((labels[i] if labels else device_label(out), rows, timing))
+        neighbors.append(load_neighbors(out, a.mode))
     folder = a.charts or os.path.join(a.outs[0], "charts")
     os.makedirs(folder, exist_ok=True)
     files = chart(devices, a.mode, os.path.join(folder, "devices_%s_ms_vs_smape" % a.mode))
     md = os.path.join(folder, "devices_%s.md" % a.mode)
     with open(md, "w") as f:
-        f.write(table(devices, a.mode))
+        f.write(table(devices, a.mode, neighbors))
     for p in files + [md]:
         print(p)
     return 0

@@ -168,6 +168,7 @@ def _scaling_runs(spec, methods):
     if (base_w, base_h) not in s["sizes"]:
         points.append((base_w, base_h, s["vpls"]))
     points += [(base_w, base_h, v) for v in s["vpl_counts"]]
+    points = list(dict.fromkeys(points))  # a light count equal to the base point's is that point
     out = []
     for rep in range(1, s.get("repeats", 1) + 1):
         for method in s["methods"]:

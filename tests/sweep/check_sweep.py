@@ -71,8 +71,9 @@ def main():
     print("tiny sweep: %.1f s (design goal < 90 s on 2 quiet cores)" % wall)
     runs = sweep_plan.plan("tiny")
     main_keys = {sweep_plan.config_key(sweep_plan.config_of(r)) for r in runs if r["part"] == "main"}
-    part_keys = {part: {sweep_plan.config_key(sweep_plan.config_of(r)) for r in runs if r["part"] == part}
-                 for part in ("scaling", "timing")}
+    # A scaling row pools the runs that differ only in timing the neighbours after their frames.
+    part_keys = {part: {sweep_plan.config_key({k: v for k, v in sweep_plan.config_of(r).items() if k != "neighbor_scaling"})
+                        for r in runs if r["part"] == part} for part in ("scaling", "timing")}
 
     csv_path = os.path.join(args.out, "sweep_tiny.csv")
     header, rows = to_rows(csv_path)

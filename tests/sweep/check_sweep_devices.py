@@ -3,7 +3,7 @@
 test's output (Debian's lavapipe) and a tiny sweep of the contact scene run here on the lavapipe
 with ray queries (Mesa 25, scripts/install-deps.sh; --icd). Checks: the chart exists as PNG and
 SVG; the table names both devices by their records (different drivers) and has a finite ratio row
-per device; the same configurations' SMAPE agree within 0.05 (same scene, seeds and reference
+per device, and the neighbours series of the device whose sweep timed it; the same configurations' SMAPE agree within 0.05 (same scene, seeds and reference
 samples); bad command lines exit 2.
 usage: check_sweep_devices.py --sample PATH --first DIR --icd FILE --out DIR
 """
@@ -69,6 +69,9 @@ def main():
     # hybrid against geometric only); device 2's sweep runs without the timing part.
     paired = re.findall(r"^\| 1 \| paired spatial pass \| contact \| 1 \| - \| ([0-9.]+) \|$", md, re.M)
     check(len(paired) == 1, "device 1 has the paired spatial-pass frame ratio of the hybrid")
+    # Device 1's scaling part timed the neighbours (tiny: the hybrid); device 2 ran without it.
+    nb = re.findall(r"^\| (\d) \| hybrid \| 64x48 \| 2 \| ([0-9.]+) \| (-?[0-9.]+) \| .* \|$", md, re.M)
+    check([d for d, _, _ in nb] == ["1"], "the neighbours table has device 1's hybrid only: %s" % nb)
     gap = re.search(r"^\| (\d+) \| ([0-9.]+) \| ([0-9.]+) \|$", md, re.M)
     check(gap is not None and int(gap.group(1)) == 6, "6 configurations on both devices (contact: 3 methods x 2 rpp)")
     if gap:
