@@ -53,6 +53,13 @@ VARIANTS = {
     "rise0": (["--history-rise-ratio", "0"], ["geometric", "pdfsim", "hybrid"]),
     "rise1.5": (["--history-rise-ratio", "1.5"], ["hybrid"]),
     "rise3": (["--history-rise-ratio", "3"], ["hybrid"]),
+    # The spatial radius (default 30 px, the value for 1080p: params.h). At the study's 128x72 it
+    # spans a quarter of the image width, 15 times its share of a 1920-pixel-wide image (30 px
+    # there is 2 px here), so each method is also run nearer that share. A setting every method
+    # shares: the targets compare methods at the same radius (sweep_targets.RADIUS_VARIANTS).
+    "r4": (["--radius", "4"], ["geometric", "pdfsim", "hybrid"]),
+    "r8": (["--radius", "8"], ["geometric", "pdfsim", "hybrid"]),
+    "r15": (["--radius", "15"], ["geometric", "pdfsim", "hybrid"]),
 }
 
 PASSES = ["gbuffer", "initial", "temporal", "spatial", "shade"]
@@ -81,6 +88,7 @@ def _modes():
             group(["animated"], METHODS, [("reuse", 1.0)]),
             group(["animated"], ["pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda"]),
             group(["glossy"], METHODS, [("reuse", 1.0)]),
+            group(["contact"], three, [("reuse", 1.0)], variants=["r4"]),
         ],
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
                      sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=18,
@@ -96,6 +104,9 @@ def _modes():
                   seeds=[1]),
             group(["contact"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)],
                   variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "rise0", "rise1.5", "rise3"]),
+            group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r4", "r8", "r15"]),
+            group(["animated"], three, [("reuse", 1.0)], variants=["r4"]),
+            group(["glossy"], three, [("reuse", 1.0)], variants=["r4"], seeds=[1]),
             group(["animated"], METHODS, [("reuse", 1.0)]),
             group(["animated"], ["geometric", "hybrid"], [("adaptive", 1.0)]),
             group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0", "rise0", "rise1.5", "rise3"]),

@@ -75,7 +75,48 @@ def _interval(t):
     return "-" if v is None else "%.3f [%.3f, %.3f]" % (v, lo, hi)
 
 
+# Variants that change a setting every method shares (sweep_plan.VARIANTS): the spatial radius in
+# pixels. They are not "modes" of a method: a method is compared with geometric at the same radius
+# (radius_table), and they stay out of the best-mode targets, which compare with geometric's
+# default radius.
+RADIUS_VARIANTS = {"r4": 4, "r8": 8, "r15": 15}
+DEFAULT_RADIUS = 30
+
+
+def _modes(rows):
+    return [r for r in rows if r.get("variant") not in RADIUS_VARIANTS]
+
+
+def _at_radius(rows, scene, method, rpp, variant):
+    got = _pick(rows, scene=scene, method=method, rpp=rpp, visibility="reuse", variant=variant,
+                normalization="inv_m", bias_correction="off")
+    return got[0] if got else None
+
+
+def radius_table(rows, scene="contact"):
+    """Per radius the sweep ran (the default and RADIUS_VARIANTS), 1/M, no bias correction: the
+    SMAPE ratios to geometric at that radius (image and contact shadows, 1 rpp) and each method's
+    contact-shadow bias at 2 rpp."""
+    out = []
+    for variant, radius in sorted([("default", DEFAULT_RADIUS)] + list(RADIUS_VARIANTS.items()), key=lambda v: v[1]):
+        g1 = _at_radius(rows, scene, "geometric", 1.0, variant)
+        if not g1 or (variant == "default" and not any(_pick(rows, variant=v) for v in RADIUS_VARIANTS)):
+            continue
+        row = dict(radius=radius, variant=variant, geometric=g1["smape"], geometric_contact=g1["smape_contact"])
+        for m in ("pdfsim", "hybrid"):
+            x = _at_radius(rows, scene, m, 1.0, variant)
+            row[m] = x["smape"] if x else None
+            row[m + "_ratio"] = _ratio(x["smape"], g1["smape"]) if x else None
+            row[m + "_contact_ratio"] = _ratio(x["smape_contact"], g1["smape_contact"]) if x else None
+        for m in ("geometric", "pdfsim", "hybrid"):
+            x = _at_radius(rows, scene, m, 2.0, variant)
+            row[m + "_bias2"] = x["bias_contact"] if x else None
+        out.append(row)
+    return out
+
+
 def contact_quality(rows):
+    rows = _modes(rows)
     c = _pick(rows, scene="contact", visibility="reuse", rpp=1.0)
     g = _default(rows, "contact", "geometric", 1.0)
     res = {}
@@ -101,6 +142,7 @@ def contact_quality(rows):
 
 
 def contact_bias(rows):
+    rows = _modes(rows)
     g = _default(rows, "contact", "geometric", 2.0)
     if not g or g["bias_contact"] is None:
         return {}
@@ -251,6 +293,19 @@ def markdown(rows, srows, trows=(), nrows=()):
                                                           _verdict(v[0], 0.25)))
     else:
         L.append("not in this sweep")
+    rt = radius_table(rows)
+    if rt:
+        L += ["", "## The spatial radius (contact, 1/M, no bias correction; each method against geometric at the same radius)", "",
+              "The default radius, %d px, is the value for 1080p; at this sweep's size it spans a far larger share" % DEFAULT_RADIUS,
+              "of the image. The targets above use the default; here the same ratios at the radii the sweep ran.", "",
+              "| radius px | geometric SMAPE | pdfsim / geometric | hybrid / geometric | pdfsim / geometric, contact shadows "
+              "| hybrid / geometric, contact shadows | bias_contact at 2 rpp: geometric, pdfsim, hybrid |",
+              "|---|---|---|---|---|---|---|"]
+        for r in rt:
+            L.append("| %d | %s | %s | %s | %s | %s | %s, %s, %s |" % (
+                r["radius"], _f(r["geometric"], "%.4f"), _f(r["pdfsim_ratio"]), _f(r["hybrid_ratio"]),
+                _f(r["pdfsim_contact_ratio"]), _f(r["hybrid_contact_ratio"]), _f(r["geometric_bias2"], "%+.4f"),
+                _f(r["pdfsim_bias2"], "%+.4f"), _f(r["hybrid_bias2"], "%+.4f")))
     reach, g2, curve = hybrid_break_even(rows)
     L += ["", "## Smallest rpp at which the hybrid reaches geometric's SMAPE at 2 rpp (goal <= 1.25)", ""]
     if g2 is None:

@@ -190,6 +190,36 @@ class TargetsTest(unittest.TestCase):
         self.assertIn("missed by 0.04", md)  # 1.05 against 1.01
         self.assertIn("| met |", md)
 
+    def test_radius_variants_compare_at_their_own_radius(self):
+        # At r = 4 pdfsim's 0.1 would be 0.25 x geometric's default-radius 0.4, a false "met": the
+        # best-mode targets leave the radius variants out, the radius table compares with
+        # geometric at r = 4 (0.1 / 0.2 = 0.5).
+        R = self.row
+        rows = [R("geometric", 1.0, 0.4, smape_contact=0.8), R("pdfsim", 1.0, 0.3, smape_contact=0.4),
+                R("hybrid", 1.0, 0.35, smape_contact=0.6),
+                R("geometric", 1.0, 0.2, smape_contact=0.4, variant="r4"), R("pdfsim", 1.0, 0.1, smape_contact=0.3, variant="r4"),
+                R("hybrid", 1.0, 0.15, smape_contact=0.2, variant="r4"),
+                R("geometric", 2.0, 0.3, bias_contact=-0.4), R("pdfsim", 2.0, 0.25, bias_contact=-0.2),
+                R("geometric", 2.0, 0.1, bias_contact=-0.1, variant="r4"), R("pdfsim", 2.0, 0.1, bias_contact=0.0, variant="r4")]
+        q = targets.contact_quality(rows)
+        self.assertAlmostEqual(q["pdfsim_image"][0], 0.75)
+        self.assertAlmostEqual(q["pdfsim_contact"][0], 0.5)
+        self.assertAlmostEqual(q["hybrid_image_best"][0], 0.875)
+        self.assertAlmostEqual(targets.contact_bias(rows)["pdfsim_best"][0], 0.5)
+        rt = targets.radius_table(rows)
+        self.assertEqual([r["radius"] for r in rt], [4, 30])
+        self.assertAlmostEqual(rt[0]["pdfsim_ratio"], 0.5)
+        self.assertAlmostEqual(rt[0]["hybrid_contact_ratio"], 0.5)
+        self.assertAlmostEqual(rt[0]["geometric_bias2"], -0.1)
+        self.assertIsNone(rt[0]["hybrid_bias2"])
+        self.assertAlmostEqual(rt[1]["pdfsim_ratio"], 0.75)
+        md = targets.markdown(rows, [])
+        self.assertIn("| 4 | 0.2000 | 0.500 | 0.750 | 0.750 | 0.500 | -0.1000, +0.0000, - |", md)
+        # Without radius variants there is no radius section.
+        self.assertEqual(targets.radius_table([r for r in rows if r["variant"] == "default"]), [])
+        for v, radius in targets.RADIUS_VARIANTS.items():  # the plan's knobs say the same radius
+            self.assertEqual(plan.VARIANTS[v][0], ["--radius", str(radius)])
+
     def test_frame_time_from_the_timing_part(self):
         rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
         trows = [dict(scene="contact", method="geometric", rpp=1.0, ms_frame=8.0, ms_spatial=4.0, seeds=4),
