@@ -57,6 +57,7 @@ VARIANTS = {
     # spans a quarter of the image width, 15 times its share of a 1920-pixel-wide image (30 px
     # there is 2 px here), so each method is also run nearer that share. A setting every method
     # shares: the targets compare methods at the same radius (sweep_targets.RADIUS_VARIANTS).
+    "r2": (["--radius", "2"], ["geometric", "pdfsim", "hybrid"]),
     "r4": (["--radius", "4"], ["geometric", "pdfsim", "hybrid"]),
     "r8": (["--radius", "8"], ["geometric", "pdfsim", "hybrid"]),
     "r15": (["--radius", "15"], ["geometric", "pdfsim", "hybrid"]),
@@ -104,7 +105,7 @@ def _modes():
                   seeds=[1]),
             group(["contact"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)],
                   variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "rise0", "rise1.5", "rise3"]),
-            group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r4", "r8", "r15"]),
+            group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2", "r4", "r8", "r15"]),
             group(["animated"], three, [("reuse", 1.0)], variants=["r4"]),
             group(["glossy"], three, [("reuse", 1.0)], variants=["r4"], seeds=[1]),
             group(["animated"], METHODS, [("reuse", 1.0)]),

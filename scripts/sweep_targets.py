@@ -79,7 +79,7 @@ def _interval(t):
 # pixels. They are not "modes" of a method: a method is compared with geometric at the same radius
 # (radius_table), and they stay out of the best-mode targets, which compare with geometric's
 # default radius.
-RADIUS_VARIANTS = {"r4": 4, "r8": 8, "r15": 15}
+RADIUS_VARIANTS = {"r2": 2, "r4": 4, "r8": 8, "r15": 15}
 DEFAULT_RADIUS = 30
 
 
