@@ -97,7 +97,9 @@ struct PdfsimParams
     pdfsim_uint spatial_samples;    // neighbours per pixel, 0..PDFSIM_MAX_SPATIAL_SAMPLES; 4 [the talk's 5 rpp
                                     // mode: 4 neighbours + own sample, docs/sources.md]
 
-    pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30]
+    pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30], a value for 1080p: the
+                                    // geometric tests' leak follows the radius's share of the image, so scale it
+                                    // with the lighting's width (docs/results.md "The spatial radius")
     pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020];
                                     // biases the pairwise modes unless bias_correction = RAY_TRACED
     pdfsim_uint estimator_sample;   // PDFSIM_ESTIMATOR_SAMPLE_*; default SHARED (no extra ray [talk]; measured in docs/math.md s.7)
