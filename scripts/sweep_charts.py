@@ -326,14 +326,15 @@ def chart_scaling(srows, base, nrows=()):
         x = [r["pixels"] for r in size]
         axes[0].plot(x, [lo(r, "ms_spatial") for r in size], marker="o", color=COLORS[m], label=m + " spatial")
         axes[0].plot(x, [lo(r, "ms_frame") for r in size], marker="s", ls="--", color=COLORS[m], label=m + " frame")
-        nk = [n for n in nk_series if n["method"] == m]
+        nk = [n for n in nk_series if n["method"] == m and n["profile"] and n["profile"][0] and n["median"][0]
+              and None not in n["profile"] + n["median"]]
         if nk:
             # Relative to the same run's first k (0: the pass without neighbours): separate runs sit at
             # the machine's speed of their own minute, so only their shapes compare.
             n = nk[0]
             p0, m0 = n["profile"][0], n["median"][0]
             axes[1].plot(n["k"], [v / p0 for v in n["profile"]], marker="o", color=COLORS[m],
-                         label="%s (R^2 %.3f)" % (m, n["r2"] or 0.0))
+                         label="%s (R^2 %s)" % (m, "-" if n["r2"] is None else "%.3f" % n["r2"]))
             axes[1].plot(n["k"], [v / m0 for v in n["median"]], ls=":", color=COLORS[m], alpha=0.6)
         elif not nk_series:
             ks = sorted([r for r in rs if r["pixels"] == base_px and r["vpls"] == vmode], key=lambda r: r["neighbors"])
@@ -356,9 +357,10 @@ def chart_scaling(srows, base, nrows=()):
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    if nk_series:
-        axes[1].set_ylabel("spatial ms / its ms at k = %d (same run)" % nk_series[0]["k"][0])
-        axes[1].set_ylim(bottom=0.95 * min(min(v / n["profile"][0] for v in n["profile"]) for n in nk_series))
+    drawn = [n for n in nk_series if n["profile"] and n["profile"][0] and None not in n["profile"]]
+    if drawn:
+        axes[1].set_ylabel("spatial ms / its ms at k = %d (same run)" % drawn[0]["k"][0])
+        axes[1].set_ylim(bottom=0.95 * min(min(v / n["profile"][0] for v in n["profile"]) for n in drawn))
     fig.tight_layout()
     return _save(fig, base)
 

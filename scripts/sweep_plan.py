@@ -93,7 +93,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
                      sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=18,
-                     vpl_counts=[1000, 100000, 1000000], base=(96, 54)),
+                     vpl_counts=[1000, 100000, None], base=(96, 54)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None, paired=10))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
     # the talk's and the previous default's N0 = 20 need about 20 frames to lean on the PDF similarity.
@@ -116,7 +116,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36, repeats=3,
-                     vpl_counts=[1000, 10000, 100000, 1000000], base=(160, 90)),
+                     vpl_counts=[1000, 10000, 100000, None], base=(160, 90)),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
                     paired=40))
     # The whole cross product the issue names; hours on lavapipe (see --dry-run), minutes on a GPU.
@@ -129,7 +129,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
                      sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=36, repeats=3,
-                     vpl_counts=[1000, 10000, 100000, 1000000], base=(640, 360)),
+                     vpl_counts=[1000, 10000, 100000, None], base=(640, 360)),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
                     warmup=16, vpls=None, paired=60))
     return dict(tiny=tiny, quick=quick, study=study, full=full)
@@ -179,8 +179,10 @@ def _scaling_runs(spec, methods):
     points = [(w, h, s["vpls"]) for w, h in s["sizes"]]
     if (base_w, base_h) not in s["sizes"]:
         points.append((base_w, base_h, s["vpls"]))
+    # A light count of None is the scene's own (contact: 1M VPLs, scenes/contact.json), i.e. the
+    # base point itself, not a second run of it.
     points += [(base_w, base_h, v) for v in s["vpl_counts"]]
-    points = list(dict.fromkeys(points))  # a light count equal to the base point's is that point
+    points = list(dict.fromkeys(points))
     out = []
     for rep in range(1, s.get("repeats", 1) + 1):
         for method in s["methods"]:

@@ -5,7 +5,9 @@ missed and by how much. Missing rows (a mode without that configuration) say "no
 
 "geometric" is always the geometric test with the defaults (1/M normalization, no bias correction,
 variant default); "best pdfsim mode" is the pdfsim row with the lowest value among every variant,
-normalization and bias correction the sweep ran for that scene and visibility mode.
+normalization and bias correction the sweep ran for that scene and visibility mode, except the
+radius variants (RADIUS_VARIANTS: a setting every method shares, compared at the same radius in
+radius_table).
 """
 
 

@@ -39,6 +39,19 @@ Line least_squares(const std::vector<double>& x, const std::vector<double>& y) {
     return l;
 }
 
+// The two-sided 95 % quantile of Student's t with `df` degrees of freedom (a standard table; for a
+// df between entries the next smaller df's value, which widens the interval slightly).
+double t_quantile_975(size_t df) {
+    static const struct { size_t df; double t; } table[] = {
+        {1, 12.706}, {2, 4.303}, {3, 3.182}, {4, 2.776}, {5, 2.571}, {6, 2.447}, {7, 2.365}, {8, 2.306},
+        {9, 2.262}, {10, 2.228}, {12, 2.179}, {15, 2.131}, {20, 2.086}, {25, 2.060}, {30, 2.042}, {40, 2.021},
+        {60, 2.000}, {120, 1.980}};
+    double t = 12.706;
+    for (const auto& e : table)
+        if (df >= e.df) t = e.t;
+    return df > 1000 ? 1.960 : t;
+}
+
 }  // namespace
 
 nlohmann::json neighbor_scaling_record(const std::vector<uint32_t>& neighbors, const std::vector<std::vector<double>>& ms) {
@@ -99,19 +112,23 @@ nlohmann::json neighbor_scaling_record(const std::vector<uint32_t>& neighbors, c
     r["max_residual_ms"] = max_res;
     const double rise = fit.b * (*std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end()));
     if (rise > 0.0) r["max_residual_fraction"] = max_res / rise;
-    if (fit.a > 0.0) r["per_neighbor_fraction"] = fit.b / fit.a;
-    // Slope over intercept is free of the round's speed, so the rounds' own lines give its spread.
+    // Slope over intercept is free of the round's speed, so each round's own line gives one
+    // estimate; their mean is the record's value and their spread its interval (Student's t).
     std::vector<double> f;
     for (const auto& round : rounds) {
         const Line l = least_squares(x, round);
         if (l.ok && l.a > 0.0) f.push_back(l.b / l.a);
     }
-    if (f.size() >= 2) {
-        double m = 0.0, var = 0.0;
+    if (!f.empty()) {
+        double m = 0.0;
         for (double v : f) m += v / double(f.size());
-        for (double v : f) var += (v - m) * (v - m) / double(f.size() - 1);
-        const double se = std::sqrt(var / double(f.size()));
-        r["per_neighbor_fraction_ci95"] = {m - 1.96 * se, m + 1.96 * se};
+        r["per_neighbor_fraction"] = m;
+        if (f.size() >= 2) {
+            double var = 0.0;
+            for (double v : f) var += (v - m) * (v - m) / double(f.size() - 1);
+            const double half = t_quantile_975(f.size() - 1) * std::sqrt(var / double(f.size()));
+            r["per_neighbor_fraction_ci95"] = {m - half, m + half};
+        }
     }
     return r;
 }

@@ -30,11 +30,11 @@ constexpr uint32_t kScalingNeighbors = 8;
 //   r2                              its coefficient of determination (1 - SS_res / SS_tot)
 //   max_residual_ms                 the largest |ms_profile - line|
 //   max_residual_fraction           that over the line's rise from the smallest k to the largest
-//   per_neighbor_fraction           per_neighbor_ms / intercept_ms: one neighbour's cost against
-//                                   the pass without neighbours
-//   per_neighbor_fraction_ci95      95 % interval of it from the rounds' own least-squares lines
-//                                   (slope / intercept per round; mean +- 1.96 standard errors;
-//                                   null below 2 rounds)
+//   per_neighbor_fraction           one neighbour's cost against the pass without neighbours:
+//                                   each round's own least-squares line gives slope / intercept
+//                                   (free of the round's speed); their mean over the rounds
+//   per_neighbor_fraction_ci95      its 95 % interval: mean +- t(0.975, rounds - 1) standard
+//                                   errors (null below 2 rounds)
 // Values that cannot be computed (fewer than 2 distinct k, no spread, a value <= 0) are null.
 nlohmann::json neighbor_scaling_record(const std::vector<uint32_t>& neighbors,
                                        const std::vector<std::vector<double>>& ms);

@@ -38,8 +38,8 @@ struct SceneFrameData;
 
 enum PassId { kPassGbuffer, kPassInitial, kPassTemporal, kPassSpatial, kPassShade, kPassReference, kPassCount };
 
-// Parameter sets one Renderer::time_spatial_sets call can time (a constants block each; 16 covers
-// --neighbors' range).
+// Parameter sets one Renderer::time_spatial_sets call can time (a constants block each; the
+// neighbour series times 9: k = 0..8).
 constexpr uint32_t kMaxTimedSets = 16;
 
 const char* pass_name(int pass);

@@ -49,14 +49,31 @@ TEST_CASE("neighbor_scaling: the profile takes each round's level out", "[sample
     CHECK(num(r, "per_neighbor_ms") == Approx(scale * b).epsilon(1e-10));
     CHECK(num(r, "r2") == Approx(1.0).epsilon(1e-12));
     CHECK(num(r, "max_residual_ms") < 1e-9);
-    CHECK(num(r, "per_neighbor_fraction") == Approx(b / a).epsilon(1e-10));
     // Rounds 0 and 2 give b / a exactly, round 1 something else: an interval of nonzero width
-    // around the rounds' mean.
+    // around the rounds' mean, which the next case pins.
     REQUIRE(r["per_neighbor_fraction_ci95"].size() == 2);
     const double lo = r["per_neighbor_fraction_ci95"][0].get<double>(), hi = r["per_neighbor_fraction_ci95"][1].get<double>();
-    CHECK(lo < hi);
-    CHECK(lo < b / a);
-    CHECK(hi > b / a);
+    CHECK(lo < num(r, "per_neighbor_fraction"));
+    CHECK(num(r, "per_neighbor_fraction") < hi);
+}
+
+TEST_CASE("neighbor_scaling: one neighbour's share and its interval, worked out by hand", "[sample_vulkan][neighbor_scaling]") {
+    // Three rounds, straight lines 10 + b k with b = 0.1, 0.2, 0.3: each round's slope over
+    // intercept is 0.01, 0.02, 0.03; mean 0.02, standard deviation 0.01, standard error
+    // 0.01 / sqrt(3); Student's t for 2 degrees of freedom 4.303 (not the normal 1.96): the
+    // interval is 0.02 +- 4.303 * 0.01 / sqrt(3) = [-0.004844, 0.044844].
+    std::vector<std::vector<double>> ms;
+    for (double b : {0.1, 0.2, 0.3}) {
+        std::vector<double> round;
+        for (uint32_t k : kK) round.push_back(10.0 + b * k);
+        ms.push_back(round);
+    }
+    const nlohmann::json r = vgb::neighbor_scaling_record(kK, ms);
+    CHECK(num(r, "per_neighbor_fraction") == Approx(0.02).epsilon(1e-10));
+    REQUIRE(r["per_neighbor_fraction_ci95"].size() == 2);
+    const double half = 4.303 * 0.01 / std::sqrt(3.0);
+    CHECK(r["per_neighbor_fraction_ci95"][0].get<double>() == Approx(0.02 - half).epsilon(1e-9));
+    CHECK(r["per_neighbor_fraction_ci95"][1].get<double>() == Approx(0.02 + half).epsilon(1e-9));
 }
 
 TEST_CASE("neighbor_scaling: a curved profile, worked out by hand", "[sample_vulkan][neighbor_scaling]") {

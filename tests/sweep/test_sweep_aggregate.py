@@ -298,6 +298,10 @@ class TargetsTest(unittest.TestCase):
             points.setdefault((r["method"], r["width"], r["height"], r["vpls"]), set()).add(r["seed"])
         self.assertEqual({frozenset(v) for v in points.values()}, {frozenset(range(1, spec["repeats"] + 1))})
         self.assertEqual({r["seed"] for r in runs if r.get("neighbor_scaling")}, {1})
+        # The scene's own light count (None) is the base point: no second run of it under its
+        # number (contact: 1M VPLs), which the rows would pool into twice the runs of any other point.
+        base = [r for r in runs if (r["width"], r["height"]) == spec["base"] and r["method"] == "hybrid" and r["seed"] == 1]
+        self.assertEqual(sorted(str(r["vpls"]) for r in base), ["1000", "10000", "100000", "None"])
 
     def test_neighbor_rows_and_target(self):
         ns = dict(rounds=5, neighbors=[1, 2, 3], ms_profile=[10.0, 10.5, 11.0], ms_median=[10.1, 10.4, 11.2],
