@@ -15,8 +15,8 @@ def _pick(rows, **kw):
     return [r for r in rows if all(r.get(k) == v for k, v in kw.items())]
 
 
-def _default(rows, scene, method, rpp, visibility="reuse"):
-    got = _pick(rows, scene=scene, method=method, rpp=rpp, visibility=visibility, variant="default",
+def _default(rows, scene, method, rpp, visibility="reuse", variant="default"):
+    got = _pick(rows, scene=scene, method=method, rpp=rpp, visibility=visibility, variant=variant,
                 normalization="inv_m", bias_correction="off")
     return got[0] if got else None
 
@@ -89,29 +89,23 @@ def _modes(rows):
     return [r for r in rows if r.get("variant") not in RADIUS_VARIANTS]
 
 
-def _at_radius(rows, scene, method, rpp, variant):
-    got = _pick(rows, scene=scene, method=method, rpp=rpp, visibility="reuse", variant=variant,
-                normalization="inv_m", bias_correction="off")
-    return got[0] if got else None
-
-
 def radius_table(rows, scene="contact"):
     """Per radius the sweep ran (the default and RADIUS_VARIANTS), 1/M, no bias correction: the
     SMAPE ratios to geometric at that radius (image and contact shadows, 1 rpp) and each method's
     contact-shadow bias at 2 rpp."""
     out = []
     for variant, radius in sorted([("default", DEFAULT_RADIUS)] + list(RADIUS_VARIANTS.items()), key=lambda v: v[1]):
-        g1 = _at_radius(rows, scene, "geometric", 1.0, variant)
+        g1 = _default(rows, scene, "geometric", 1.0, variant=variant)
         if not g1 or (variant == "default" and not any(_pick(rows, variant=v) for v in RADIUS_VARIANTS)):
             continue
         row = dict(radius=radius, variant=variant, geometric=g1["smape"], geometric_contact=g1["smape_contact"])
         for m in ("pdfsim", "hybrid"):
-            x = _at_radius(rows, scene, m, 1.0, variant)
+            x = _default(rows, scene, m, 1.0, variant=variant)
             row[m] = x["smape"] if x else None
             row[m + "_ratio"] = _ratio(x["smape"], g1["smape"]) if x else None
             row[m + "_contact_ratio"] = _ratio(x["smape_contact"], g1["smape_contact"]) if x else None
         for m in ("geometric", "pdfsim", "hybrid"):
-            x = _at_radius(rows, scene, m, 2.0, variant)
+            x = _default(rows, scene, m, 2.0, variant=variant)
             row[m + "_bias2"] = x["bias_contact"] if x else None
         out.append(row)
     return out

@@ -68,6 +68,17 @@ PdfsimBridgeSurface flat_surface(glm::vec3 position, float depth = 5.0f)
     s.roughness = 0.5f;
     return s;
 }
+// Every pixel's reservoir: light 7 at uv (0.5, 0.5), target 1, W 1, M 1.
+bool unit_light_reservoir(pdfsim_int2, PdfsimReservoir& r)
+{
+    r = pdfsim_reservoir_empty();
+    r.light_id = 7u;
+    r.light_uv = pdfsim_float2(0.5f, 0.5f);
+    r.target = 1.0f;
+    r.W = 1.0f;
+    r.M = 1.0f;
+    return true;
+}
 void reset_state()
 {
     State& s = state();
@@ -601,15 +612,7 @@ TEST_CASE("stage contracts: Lin gating measures the connection from this pixel's
         out = flat_surface(q.x == int(pixel.x) && q.y == int(pixel.y) ? centre_pos : neighbour_pos);
         return true;
     };
-    state().reservoir = [](pdfsim_int2, PdfsimReservoir& r) {
-        r = pdfsim_reservoir_empty();
-        r.light_id = 7u;
-        r.light_uv = pdfsim_float2(0.5f, 0.5f);
-        r.target = 1.0f;
-        r.W = 1.0f;
-        r.M = 1.0f;
-        return true;
-    };
+    state().reservoir = unit_light_reservoir;
     for (pdfsim_uint norm : {PDFSIM_NORMALIZATION_INV_M, PDFSIM_NORMALIZATION_PAIRWISE, PDFSIM_NORMALIZATION_PAIRWISE_SOFT})
         for (int near_this : {1, 0})
         {
@@ -655,15 +658,7 @@ TEST_CASE("stage contracts: the spatial geometric test accepts inside and reject
         out = (q.x == int(pixel.x) && q.y == int(pixel.y)) ? flat_surface(glm::vec3(0.0f), d0) : neighbour;
         return true;
     };
-    state().reservoir = [](pdfsim_int2, PdfsimReservoir& r) {
-        r = pdfsim_reservoir_empty();
-        r.light_id = 7u;
-        r.light_uv = pdfsim_float2(0.5f, 0.5f);
-        r.target = 1.0f;
-        r.W = 1.0f;
-        r.M = 1.0f;
-        return true;
-    };
+    state().reservoir = unit_light_reservoir;
     struct Thresholds
     {
         float normal, depth;
@@ -818,15 +813,7 @@ TEST_CASE("stage contracts: the spatial stage skips neighbours accepted below th
         out = flat_surface(glm::vec3(0.0f), 5.0f);
         return true;
     };
-    state().reservoir = [](pdfsim_int2, PdfsimReservoir& r) {
-        r = pdfsim_reservoir_empty();
-        r.light_id = 7u;
-        r.light_uv = pdfsim_float2(0.5f, 0.5f);
-        r.target = 1.0f;
-        r.W = 1.0f;
-        r.M = 1.0f;
-        return true;
-    };
+    state().reservoir = unit_light_reservoir;
     // Lobes 40 degrees apart, both fairly sharp (|mean| 0.9, many frames).
     const float c = float(std::cos(40.0 * 3.14159265358979323846 / 180.0)), s = float(std::sin(40.0 * 3.14159265358979323846 / 180.0));
     state().lobe = [&](pdfsim_int2, PdfsimLobeState& l) {

@@ -303,6 +303,19 @@ class TargetsTest(unittest.TestCase):
         base = [r for r in runs if (r["width"], r["height"]) == spec["base"] and r["method"] == "hybrid" and r["seed"] == 1]
         self.assertEqual(sorted(str(r["vpls"]) for r in base), ["1000", "10000", "100000", "None"])
 
+    def test_scaling_rows_pool_the_neighbour_timed_run(self):
+        # Repeat 1 of the base point times the neighbours after its frames, repeats 2 and 3 do not:
+        # the frames are the same point's, so one row with 3 seeds (and frames pooled: the minimum
+        # over all of them).
+        runs = [run(part="scaling", trace=0, seed=1, neighbor_scaling=18), run(part="scaling", trace=0, seed=2),
+                run(part="scaling", trace=0, seed=3)]
+        recs = [record([0.5] * 4, frame_ms=(9.0, 12.0)), record([0.5] * 4, seed=2, frame_ms=(11.0, 12.0)),
+                record([0.5] * 4, seed=3, frame_ms=(7.0, 12.0))]
+        rows = agg.scaling_rows(list(zip(runs, recs)))
+        self.assertEqual(len(rows), 1)
+        self.assertEqual(rows[0]["seeds"], 3)
+        self.assertEqual(rows[0]["ms_frame_min"], 7.0)
+
     def test_neighbor_rows_and_target(self):
         ns = dict(rounds=5, neighbors=[1, 2, 3], ms_profile=[10.0, 10.5, 11.0], ms_median=[10.1, 10.4, 11.2],
                   intercept_ms=9.5, per_neighbor_ms=0.5, r2=0.97, max_residual_ms=0.01, max_residual_fraction=0.01,
