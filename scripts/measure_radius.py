@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The spatial radius against the image size (docs/results.md "The spatial radius"): the built-in
-contact scene at the study's settings (1 rpp with visibility reuse, 32 frames, 16 of warm-up,
+"""The spatial radius against the image size (docs/results.md "The spatial radius"): a scene (the
+built-in contact scene unless --scene names another) at the study's settings (1 rpp with visibility reuse, 32 frames, 16 of warm-up,
 --trace-reference 512), geometric, pdfsim and the hybrid, at each image size and radius given, and
 each method's SMAPE over the image and inside the contact-shadow pixels against geometric's at the
 same size and radius.
@@ -12,7 +12,7 @@ share of the width (30 x width / 1920, e.g. 2 px at 128 and 4 px at 256) compare
 talk's setting would.
 
 Usage: scripts/measure_radius.py SAMPLE_EXE OUT_DIR [--sizes 128x72,256x144] [--radii 2,4,8,30]
-       [--seeds 1,2]
+       [--seeds 1,2] [--scene contact|NAME|PATH]
 (VK_DRIVER_FILES is set to lavapipe unless already set). Prints one row per (size, radius) and
 writes OUT_DIR/radius.json. About 3 s per run at 128x72 and 13 s at 256x144 on 2 cores.
 """
@@ -37,6 +37,7 @@ def main():
     ap.add_argument("--sizes", default="128x72,256x144")
     ap.add_argument("--radii", default="2,4,8,30")
     ap.add_argument("--seeds", default="1,2")
+    ap.add_argument("--scene", default="contact", help="a built-in scene's name or a scene file (default contact)")
     a = ap.parse_args()
     try:
         sizes = [size_arg(s) for s in a.sizes.split(",")]
@@ -54,13 +55,13 @@ def main():
             for method in METHODS:
                 # One folder per size: a run's folder is named by its scene, seed and options only.
                 out = os.path.join(a.out, "%dx%d" % (w, h))
-                s = [traced_run(a.exe, out, "contact", ["--method", method, "--radius", "%g" % radius], 32, seed,
+                s = [traced_run(a.exe, out, a.scene, ["--method", method, "--radius", "%g" % radius], 32, seed,
                                 size=(w, h), warmup=16, trace=512)["trace"]["summary"] for seed in seeds]
                 m[method] = dict(smape=sum(x["smape"] for x in s) / len(s),
                                  smape_contact=sum(x["smape_contact"] for x in s) / len(s),
                                  bias_contact=sum(x["bias_contact"] for x in s) / len(s))
             g = m["geometric"]
-            row = dict(width=w, height=h, radius=radius, radius_at_1920=radius * 1920.0 / w, seeds=seeds, methods=m,
+            row = dict(scene=a.scene, width=w, height=h, radius=radius, radius_at_1920=radius * 1920.0 / w, seeds=seeds, methods=m,
                        pdfsim_ratio=m["pdfsim"]["smape"] / g["smape"], hybrid_ratio=m["hybrid"]["smape"] / g["smape"],
                        pdfsim_contact_ratio=m["pdfsim"]["smape_contact"] / g["smape_contact"],
                        hybrid_contact_ratio=m["hybrid"]["smape_contact"] / g["smape_contact"])

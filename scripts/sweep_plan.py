@@ -77,7 +77,7 @@ def _modes():
         width=64, height=48, frames=4, warmup=1, seeds=[1], trace=16, vpls=4096,
         groups=[group(["contact", "animated"], three, [("reuse", 1.0), ("reuse", 2.0)])],
         scaling=dict(scene="contact", methods=["hybrid"], frames=3, warmup=1, vpls=4096,
-                     sizes=[(32, 24), (64, 48)], neighbor_rounds=2, vpl_counts=[4096], base=(64, 48)),
+                     sizes=[(32, 24), (64, 48)], neighbor_rounds=2, vpl_counts=[4096], base=(64, 48), paired=2),
         timing=dict(scene="contact", methods=["geometric", "hybrid"], rpps=[1.0], repeats=2, frames=4, warmup=1,
                     vpls=4096, paired=4))
     quick = dict(
@@ -93,7 +93,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
                      sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=18,
-                     vpl_counts=[1000, 100000, None], base=(96, 54)),
+                     vpl_counts=[1000, 100000, None], base=(96, 54), paired=4),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None, paired=10))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
     # the talk's and the previous default's N0 = 20 need about 20 frames to lean on the PDF similarity.
@@ -116,7 +116,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36, repeats=3,
-                     vpl_counts=[1000, 10000, 100000, None], base=(160, 90)),
+                     vpl_counts=[1000, 10000, 100000, 300000, None, 4000000], base=(160, 90), paired=20),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
                     paired=40))
     # The whole cross product the issue names; hours on lavapipe (see --dry-run), minutes on a GPU.
@@ -129,7 +129,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
                      sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=36, repeats=3,
-                     vpl_counts=[1000, 10000, 100000, None], base=(640, 360)),
+                     vpl_counts=[1000, 10000, 100000, 300000, None, 4000000], base=(640, 360), paired=20),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
                     warmup=16, vpls=None, paired=60))
     return dict(tiny=tiny, quick=quick, study=study, full=full)
@@ -173,7 +173,12 @@ def _scaling_runs(spec, methods):
     are timed inside the first repeat's base-size run (`neighbor_rounds` rounds, the sample's
     --neighbor-scaling-timing: every k in each round of one submission, so a change of the
     machine's speed falls on every k alike; a multiple of 18 rounds is a whole balanced design for
-    the 9 values of k)."""
+    the 9 values of k). The image sizes' runs also time their spatial pass against the geometric
+    heuristic's in one submission (`paired` pairs, --paired-spatial-timing): separate runs of one
+    method share a minute of the machine, but two methods' runs do not, so a method's cost per pixel
+    is read against geometric's at each size from the pairs, not from the two runs' levels.
+    The light counts go past the CPU caches (24 bytes of light data per VPL: the VPL and its alias
+    bin, scene_layout.h; 300k = 7 MB, 4M = 96 MB), so the series shows where the growth stops."""
     s = spec["scaling"]
     base_w, base_h = s["base"]
     points = [(w, h, s["vpls"]) for w, h in s["sizes"]]
@@ -194,6 +199,8 @@ def _scaling_runs(spec, methods):
                            height=h, frames=s["frames"], warmup=s["warmup"], trace=0, seed=rep)
                 if rep == 1 and (w, h, v) == (base_w, base_h, s["vpls"]):
                     run["neighbor_scaling"] = s["neighbor_rounds"]
+                if s.get("paired") and (w, h) in s["sizes"] and v == s["vpls"]:
+                    run["paired"] = s["paired"]
                 out.append(run)
     return out
 

@@ -208,7 +208,12 @@ def scaling(srows):
                     key=lambda r: r["neighbors"])
         fit = _fit([r["neighbors"] for r in kr], [_min_or_median(r, "ms_spatial") for r in kr]) if len(kr) > 2 else (None, None, None)
         vr = sorted([r for r in rs if r["pixels"] == base_px and r["neighbors"] == 4], key=lambda r: r["vpls"])
-        out.append(dict(method=m, per_px=per_px, k=[(r["neighbors"], _min_or_median(r, "ms_spatial")) for r in kr], fit=fit,
+        # The same sizes' spatial pass against geometric's, timed in one submission (pairs): what a
+        # method adds per pixel to geometric's cost, free of the minute each separate run ran in.
+        paired = [(r["pixels"], r.get("spatial_ratio_paired"), r.get("spatial_ratio_paired_lo"),
+                   r.get("spatial_ratio_paired_hi")) for r in sizes if r.get("spatial_ratio_paired") is not None]
+        out.append(dict(method=m, per_px=per_px, paired=paired,
+                        k=[(r["neighbors"], _min_or_median(r, "ms_spatial")) for r in kr], fit=fit,
                         vpls=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial")) for r in vr]))
         base[m] = base_px
     return out
@@ -313,7 +318,9 @@ def markdown(rows, srows, trows=(), nrows=()):
                                       _verdict(reach, 1.25) if reach is not None else "missed"))
     sc = scaling(srows)
     L += ["", "## Scaling (timings only; goal: linear in pixels and neighbours, flat in light count)", "",
-          "Minimum ms over the frames after warm-up (see sweep_targets.scaling).", ""]
+          "Minimum ms over the frames after warm-up (see sweep_targets.scaling). \"paired\": each image size's",
+          "runs timed their spatial pass against the geometric heuristic's in one submission (geometric mean",
+          "of the pairs over the repeats, 95 %): a method's cost per pixel against geometric's at that size.", ""]
     if not sc:
         L.append("not in this sweep")
     for s in sc:
@@ -321,6 +328,11 @@ def markdown(rows, srows, trows=(), nrows=()):
             L.append("- %s, spatial pass ns per pixel over %s: %s (frame: %s)" % (
                 s["method"], ", ".join("%d px" % p for p, _, _ in s["per_px"]),
                 ", ".join("%.1f" % v for _, v, _ in s["per_px"]), ", ".join("%.1f" % v for _, _, v in s["per_px"])))
+        if s["paired"]:
+            rs = [v for _, v, _, _ in s["paired"]]
+            L.append("- %s, spatial pass / geometric's in the same submission (paired) over %s: %s; largest / smallest %.3f" % (
+                s["method"], ", ".join("%d px" % p for p, _, _, _ in s["paired"]),
+                ", ".join(_interval((v, lo, hi)) for _, v, lo, hi in s["paired"]), max(rs) / min(rs)))
         if s["fit"][0] is not None and len(s["k"]) > 2:
             L.append("- %s, spatial ms over k = %s (separate runs): %s; least squares %.3f + %.3f k ms, R^2 = %.3f" % (
                 s["method"], ",".join(str(k) for k, _ in s["k"]), ", ".join("%.2f" % v for _, v in s["k"]),

@@ -250,11 +250,34 @@ class TargetsTest(unittest.TestCase):
         self.assertIsNone(row["spatial_ratio_paired"])
         self.assertIsNone(row["frame_ratio_paired"])
 
-    def test_paired_only_on_timing_runs(self):
+    def test_paired_on_timing_runs_and_image_sizes(self):
+        # The timing part, and the scaling part's image sizes at the scene's light count (not the
+        # other light counts: the heuristics do not differ in the pass that grows with the lights).
         for mode in ("tiny", "quick", "study", "full"):
+            s = plan.MODES[mode]["scaling"]
+            sized = 0
             for r in plan.plan(mode):
                 a = plan.sample_args(r, "/c")
-                self.assertEqual("--paired-spatial-timing" in a, r["part"] == "timing", (mode, r["part"]))
+                want = r["part"] == "timing" or (r["part"] == "scaling" and (r["width"], r["height"]) in s["sizes"]
+                                                 and r["vpls"] == s["vpls"])
+                self.assertEqual("--paired-spatial-timing" in a, want, (mode, r))
+                sized += r["part"] == "scaling" and want
+            self.assertEqual(sized, len(s["sizes"]) * len(s["methods"]) * s.get("repeats", 1), mode)
+
+    def test_scaling_paired_by_size(self):
+        # Per size the paired ratio and its interval, and the largest over the smallest ratio.
+        srows = [dict(method="hybrid", pixels=p, neighbors=4, vpls=10, ms_spatial=1.0, ms_frame=5.0, ms_initial=1.0,
+                      spatial_ratio_paired=v, spatial_ratio_paired_lo=v - 0.01, spatial_ratio_paired_hi=v + 0.01)
+                 for p, v in ((400, 0.95), (100, 1.02), (1600, 1.00))]
+        s = targets.scaling(srows)[0]
+        self.assertEqual([p for p, _, _, _ in s["paired"]], [100, 400, 1600])
+        text = targets.markdown([], srows, [], [])
+        self.assertIn("over 100 px, 400 px, 1600 px: 1.020 [1.010, 1.030], 0.950 [0.940, 0.960], 1.000 [0.990, 1.010]; "
+                      "largest / smallest 1.074", text)
+        # Rows without pairs (older sweeps) give no paired line.
+        for r in srows:
+            r["spatial_ratio_paired"] = None
+        self.assertNotIn("(paired) over", targets.markdown([], srows, [], []))
 
     def test_frame_time_verdict_reads_the_paired_ratio(self):
         rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
@@ -301,7 +324,7 @@ class TargetsTest(unittest.TestCase):
         # The scene's own light count (None) is the base point: no second run of it under its
         # number (contact: 1M VPLs), which the rows would pool into twice the runs of any other point.
         base = [r for r in runs if (r["width"], r["height"]) == spec["base"] and r["method"] == "hybrid" and r["seed"] == 1]
-        self.assertEqual(sorted(str(r["vpls"]) for r in base), ["1000", "10000", "100000", "None"])
+        self.assertEqual(sorted(str(r["vpls"]) for r in base), ["1000", "10000", "100000", "300000", "4000000", "None"])
 
     def test_scaling_rows_pool_the_neighbour_timed_run(self):
         # Repeat 1 of the base point times the neighbours after its frames, repeats 2 and 3 do not:
