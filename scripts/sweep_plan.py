@@ -16,7 +16,7 @@ import itertools
 import json
 
 METHODS = ["none", "geometric", "material", "lin", "pdfsim", "hybrid"]
-SCENES = ["contact", "glossy", "materials", "animated"]  # the sample's built-in scenes
+SCENES = ["contact", "glossy", "materials", "animated", "detail"]  # the sample's built-in scenes
 NORMALIZATIONS = ["inv_m", "pairwise", "pairwise_soft"]
 BIAS_CORRECTIONS = ["off", "ray_traced"]
 RPPS = [1.0, 1.25, 1.5, 1.75, 2.0]
@@ -113,6 +113,12 @@ def _modes():
             group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0", "rise0", "rise1.5", "rise3"]),
             group(["glossy"], METHODS, [("reuse", 1.0)], seeds=[1]),
             group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "rise0", "rise1.5", "rise3"]),
+            # The detailed scene (docs/scenes.md): the contact targets at the default radius and at
+            # 2 px, the talk's share of the image at 128 wide, with every normalization there.
+            group(["detail"], METHODS, [("reuse", 1.0), ("reuse", 2.0)]),
+            group(["detail"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2"]),
+            group(["detail"], three, [("reuse", 1.0)], variants=["default", "r2"], norms=NORMALIZATIONS,
+                  bcs=BIAS_CORRECTIONS, seeds=[1]),
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36, repeats=3,

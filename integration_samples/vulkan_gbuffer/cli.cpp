@@ -12,7 +12,7 @@ namespace vgb {
 
 const char* usage_text() {
     return "usage: pdfsim_vulkan_gbuffer [options]\n"
-           "  --scene NAME|PATH     built-in scene (contact, glossy, materials, animated) or a JSON file; default contact\n"
+           "  --scene NAME|PATH     built-in scene (contact, glossy, materials, animated, detail) or a JSON file; default contact\n"
            "  --method M            none|geometric|material|lin|pdfsim|hybrid; default hybrid\n"
            "  --normalization N     inv_m|pairwise|pairwise_soft; default inv_m (the talk's 1/M)\n"
            "  --bias-correction B   off|ray_traced (visibility in the MIS weights, with visibility reuse); default off\n"

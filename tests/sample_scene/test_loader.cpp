@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -35,7 +36,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 TEST_CASE("The built-in scenes load and have what docs/scenes.md says", "[loader]")
 {
     const std::vector<std::string> names = builtin_scene_names();
-    REQUIRE(names.size() == 4);
+    REQUIRE(names.size() == 5);
     CHECK(names[0] == "contact");  // the default first
     std::map<std::string, Scene> scenes;
     for (const std::string& n : names)
@@ -51,6 +52,7 @@ TEST_CASE("The built-in scenes load and have what docs/scenes.md says", "[loader
     }
     CHECK_FALSE(scene_is_animated(scenes["contact"]));
     CHECK_FALSE(scene_is_animated(scenes["materials"]));
+    CHECK_FALSE(scene_is_animated(scenes["detail"]));
     CHECK(scene_is_animated(scenes["glossy"]));
     CHECK(scene_is_animated(scenes["animated"]));
     // glossy: the camera moves, nothing else.
@@ -77,6 +79,13 @@ TEST_CASE("The built-in scenes load and have what docs/scenes.md says", "[loader
             std::abs(o.keys[0].transform.position.y - 0.5f * o.size.y) < 1e-6f)
             ++legs;
     CHECK(legs >= 4);
+    // detail: at least 30 small things (a box or sphere under 8 cm in its smallest extent).
+    int small = 0;
+    for (const ObjectDesc& o : scenes["detail"].objects)
+        if ((o.shape == ShapeType::box && std::min({o.size.x, o.size.y, o.size.z}) < 0.08f) ||
+            (o.shape == ShapeType::sphere && 2.0f * o.radius < 0.08f))
+            ++small;
+    CHECK(small >= 30);
     // A path that is not a built-in name is returned unchanged.
     CHECK(resolve_scene_path("some/file.json") == "some/file.json");
 }

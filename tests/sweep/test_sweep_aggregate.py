@@ -220,6 +220,33 @@ class TargetsTest(unittest.TestCase):
         for v, radius in targets.RADIUS_VARIANTS.items():  # the plan's knobs say the same radius
             self.assertEqual(plan.VARIANTS[v][0], ["--radius", str(radius)])
 
+    def test_detail_targets_at_each_radius(self):
+        # The detail scene gets the quality targets at the default radius and at each radius variant,
+        # each against geometric at that radius; its best mode at r = 2 is found among the r = 2 modes
+        # only (the pairwise row at 2 px, not the default radius's rows), and contact's table is not
+        # changed by the detail rows.
+        R = lambda *a, **kw: self.row(*a, scene="detail", **kw)  # noqa: E731
+        rows = [R("geometric", 1.0, 0.4, smape_contact=0.8), R("pdfsim", 1.0, 0.2, smape_contact=0.6),
+                R("hybrid", 1.0, 0.3, smape_contact=0.6),
+                R("geometric", 1.0, 0.1, smape_contact=0.2, variant="r2"), R("pdfsim", 1.0, 0.09, smape_contact=0.15, variant="r2"),
+                R("pdfsim", 1.0, 0.06, smape_contact=0.18, variant="r2", normalization="pairwise"),
+                R("hybrid", 1.0, 0.08, smape_contact=0.1, variant="r2"),
+                self.row("geometric", 1.0, 0.5, smape_contact=0.8), self.row("pdfsim", 1.0, 0.45, smape_contact=0.7)]
+        q = targets.scene_quality(rows, "detail", "r2")
+        self.assertAlmostEqual(q["pdfsim_image"][0], 0.6)
+        self.assertIn("r2, pairwise", q["pdfsim_image"][1])
+        self.assertAlmostEqual(q["pdfsim_contact"][0], 0.75)
+        self.assertAlmostEqual(q["hybrid_image"][0], 0.8)
+        q = targets.scene_quality(rows, "detail")
+        self.assertAlmostEqual(q["pdfsim_image"][0], 0.5)
+        self.assertAlmostEqual(targets.contact_quality(rows)["pdfsim_image"][0], 0.9)
+        md = targets.markdown(rows, [])
+        self.assertIn("## Detail scene, 1 rpp with visibility reuse, radius 2 px", md)
+        self.assertIn("## Detail scene, 1 rpp with visibility reuse, radius 30 px", md)
+        self.assertIn("| best pdfsim mode, SMAPE over the image | <= 0.55 x geometric | 0.600 x | r2, pairwise, off | 0.0600 / 0.1000 |", md)
+        self.assertIn("## The spatial radius (detail,", md)
+        self.assertNotIn("## The spatial radius (contact,", md)
+
     def test_frame_time_from_the_timing_part(self):
         rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
         trows = [dict(scene="contact", method="geometric", rpp=1.0, ms_frame=8.0, ms_spatial=4.0, seeds=4),

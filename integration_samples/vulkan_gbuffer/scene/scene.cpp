@@ -13,7 +13,7 @@ namespace vgb {
 #define VGB_SCENES_DIR "scenes"
 #endif
 
-std::vector<std::string> builtin_scene_names() { return {"contact", "glossy", "materials", "animated"}; }
+std::vector<std::string> builtin_scene_names() { return {"contact", "glossy", "materials", "animated", "detail"}; }
 
 std::string resolve_scene_path(const std::string& name_or_path)
 {
