@@ -27,7 +27,7 @@ REQUIRED = ["scene", "method", "visibility", "rpp", "width", "height", "frames",
             "bias_contact", "flicker", "recover_frames"]
 EXTRA = ["variant", "normalization", "bias_correction", "neighbors", "vpls", "warmup", "reference_samples",
          "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min", "ms_spatial_min", "ms_gbuffer", "smape_sd", "bias_sd", "smape_contact",
-         "smape_glossy", "bias_glossy", "smape_young", "smape_changed", "bias_changed", "rpp_traced",
+         "smape_glossy", "bias_glossy", "smape_young", "smape_changed", "bias_changed", "smape_lit", "rpp_traced",
          "load1", "others_cores", "seconds", "config"]
 COLUMNS = REQUIRED + EXTRA
 # The timing part's paired spatial-pass timing (the sample's record "paired_spatial"), pooled over
@@ -55,7 +55,7 @@ NEIGHBOR_COLUMNS = ["scene", "method", "width", "height", "pixels", "vpls", "see
 # Mask-restricted fields and the pixel count that says whether the mask was empty that frame.
 MASKED = {"smape_contact": "contact_pixels", "bias_contact": "contact_pixels", "smape_glossy": "glossy_pixels",
           "bias_glossy": "glossy_pixels", "smape_young": "young_pixels", "smape_changed": "changed_pixels",
-          "bias_changed": "changed_pixels"}
+          "bias_changed": "changed_pixels", "smape_lit": "lit_pixels"}
 PLAIN = ["smape", "relmse", "bias"]
 SERIES = ["smape", "relmse", "bias", "smape_contact", "bias_contact", "smape_changed", "bias_changed", "smape_young",
           "flicker"]

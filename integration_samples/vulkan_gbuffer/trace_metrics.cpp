@@ -68,7 +68,7 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
     // Pairs (g - 1, g) with both frames among the last kTraceChangeWindow: g >= frame - window + 2.
     const int64_t change_since = int64_t(frame) - int64_t(kTraceChangeWindow) + 2;
 
-    MaskSums all, contact, glossy, young, changed, brightened, darkened;
+    MaskSums all, lit_sums, contact, glossy, young, changed, brightened, darkened;
     double flicker_sum = 0.0;
     size_t flicker_pixels = 0;
     for (size_t i = 0; i < pixels_; ++i) {
@@ -78,6 +78,7 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
         const float* ref = im.reference + i * 4;
         const double d = l[i] - r[i];
         all.add(a, ref, d, r[i]);
+        if (r[i] > 0.0) lit_sums.add(a, ref, d, r[i]);
         if (r[i] > 0.0 && r[i] < contact_below) contact.add(a, ref, d, r[i]);
         if (im.normal[i * 4 + 3] <= kTraceGlossyRoughness) glossy.add(a, ref, d, r[i]);
         const double age = double(im.age[i * 4]);
@@ -107,6 +108,8 @@ TraceFrameMetrics& ErrorTrace::add_frame(uint32_t frame, const TraceFrameImages&
     m.smape = all.pixels ? all.mean_smape() : 0.0;
     m.relmse = all.pixels ? all.mean_relmse() : 0.0;
     m.bias = all.pixels ? all.bias() : 0.0;
+    m.smape_lit = lit_sums.mean_smape();
+    m.lit_pixels = lit_sums.pixels;
     m.smape_contact = contact.mean_smape();
     m.bias_contact = contact.bias();
     m.contact_pixels = contact.pixels;
@@ -149,6 +152,7 @@ nlohmann::json ErrorTrace::to_json(uint32_t reference_samples, uint32_t warmup) 
                           {"brightened_pixels", m.brightened_pixels}, {"smape_darkened", m.smape_darkened},
                           {"bias_darkened", m.bias_darkened}, {"darkened_pixels", m.darkened_pixels},
                           {"glossy_pixels", m.glossy_pixels}, {"surface_pixels", m.surface_pixels},
+                          {"smape_lit", m.smape_lit}, {"lit_pixels", m.lit_pixels},
                           {"frame_ms", m.frame_ms}, {"reference_ms", m.reference_ms},
                           {"reference_cached", m.reference_cached}});
     t["frames"] = frames;
@@ -187,7 +191,8 @@ nlohmann::json ErrorTrace::to_json(uint32_t reference_samples, uint32_t warmup) 
         {"smape_changed", "changed_pixels"}, {"bias_changed", "changed_pixels"}, {"changed_pixels", nullptr},
         {"smape_brightened", "brightened_pixels"}, {"bias_brightened", "brightened_pixels"}, {"brightened_pixels", nullptr},
         {"smape_darkened", "darkened_pixels"}, {"bias_darkened", "darkened_pixels"}, {"darkened_pixels", nullptr},
-        {"contact_pixels", nullptr}, {"glossy_pixels", nullptr}, {"surface_pixels", nullptr}, {"frame_ms", nullptr},
+        {"contact_pixels", nullptr}, {"glossy_pixels", nullptr}, {"surface_pixels", nullptr},
+        {"smape_lit", "lit_pixels"}, {"lit_pixels", nullptr}, {"frame_ms", nullptr},
         {"reference_ms", nullptr}};
     for (const auto& [name, count] : fields) s[name] = mean_of(name, count);
     s["frames_averaged"] = n - first;

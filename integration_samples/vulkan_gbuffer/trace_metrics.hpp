@@ -57,6 +57,11 @@ struct TraceFrameMetrics {
     double smape_contact = -1, bias_contact = -1, smape_glossy = -1, bias_glossy = -1;
     double flicker = -1, smape_young = -1, smape_changed = -1, bias_changed = -1;
     double smape_brightened = -1, bias_brightened = -1, smape_darkened = -1, bias_darkened = -1;
+    // SMAPE over the pixels the reference lights (luminance R > 0). A pixel whose reference is 0
+    // scores the largest SMAPE, 2, for any estimate above 0, however small (1e-9 of the lit floor
+    // counts as much as a white pixel): this reading leaves those pixels out.
+    double smape_lit = -1;
+    size_t lit_pixels = 0;
     size_t young_pixels = 0, changed_pixels = 0, brightened_pixels = 0, darkened_pixels = 0, contact_pixels = 0, glossy_pixels = 0, surface_pixels = 0;
     double frame_ms = 0;       // GPU ms of the ReSTIR frame (sum of its passes; 0 without timestamps)
     double reference_ms = 0;   // GPU ms of this frame's reference (0 when read from the cache)

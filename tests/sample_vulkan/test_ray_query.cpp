@@ -74,8 +74,9 @@ TEST_CASE("sample_vulkan ray queries: contact and glossy give the BVH's image bi
     same_both_ways("glossy", "--scene glossy --frames 4 --method pdfsim");
 }
 
-TEST_CASE("sample_vulkan ray queries: materials and animated give the BVH's image bit for bit", "[sample_vulkan][gpu][ray_query]") {
+TEST_CASE("sample_vulkan ray queries: materials, detail and animated give the BVH's image bit for bit", "[sample_vulkan][gpu][ray_query]") {
     same_both_ways("materials", "--scene materials --frames 3 --method geometric");
+    same_both_ways("detail", "--scene detail --frames 3 --method pdfsim");
     // The moving occluder changes the triangles every frame: one build per frame.
     Run animated = same_both_ways("animated", "--scene animated --frames 5 --method hybrid");
     CHECK(animated.record["acceleration_structure_builds"].get<int>() == 5);

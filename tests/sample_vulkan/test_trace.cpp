@@ -85,7 +85,7 @@ TEST_CASE("sample_vulkan: trace errors of the last frame equal a computation fro
     }
     REQUIRE(lit_pixels > 0);
     const double mean_lit = lit / double(lit_pixels);
-    Sums all, contact, glossy, young;
+    Sums all, lit_only, contact, glossy, young;
     std::vector<double> magnitude;
     double worst_signed = 0;
     for (size_t i = 0; i < n; ++i) {
@@ -93,6 +93,7 @@ TEST_CASE("sample_vulkan: trace errors of the last frame equal a computation fro
         const float* a = &beauty.rgba[i * 4];
         const float* r = &ref.rgba[i * 4];
         add(all, a, r, lum_a[i], lum_r[i]);
+        if (lum_r[i] > 0.0) add(lit_only, a, r, lum_a[i], lum_r[i]);
         if (lum_r[i] > 0.0 && lum_r[i] < 0.5 * mean_lit) add(contact, a, r, lum_a[i], lum_r[i]);
         if (normal.rgba[i * 4 + 3] <= 0.3f) add(glossy, a, r, lum_a[i], lum_r[i]);
         if (age.rgba[i * 4] <= 2.0f) add(young, a, r, lum_a[i], lum_r[i]);
@@ -116,6 +117,10 @@ TEST_CASE("sample_vulkan: trace errors of the last frame equal a computation fro
     check_close(last, "smape_glossy", smape_of(glossy));
     check_close(last, "bias_glossy", bias_of(glossy));
     check_close(last, "smape_young", smape_of(young));
+    REQUIRE(lit_only.pixels < all.pixels);  // some surface pixels have R = 0 (8 of 2624 here), else smape_lit = smape tests nothing
+    CHECK(last["lit_pixels"] == lit_only.pixels);
+    CHECK(lit_only.pixels == lit_pixels);
+    check_close(last, "smape_lit", smape_of(lit_only));
     // signed_error.exr holds L - R (float), its PNG's scale is the 99th percentile of |L - R|.
     CHECK(worst_signed <= 1e-6);
     std::sort(magnitude.begin(), magnitude.end());
