@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The spatial radius against the image size (docs/results.md "The spatial radius"): a scene (the
-built-in contact scene unless --scene names another) at the study's settings (1 rpp with visibility reuse, 32 frames, 16 of warm-up,
---trace-reference 512), geometric, pdfsim and the hybrid, at each image size and radius given, and
-each method's SMAPE over the image and inside the contact-shadow pixels against geometric's at the
+built-in contact scene unless --scene names another) at the study's settings (1 rpp with
+visibility reuse, 32 frames, 16 of warm-up, --trace-reference 512), geometric, pdfsim and the hybrid, at each image size and radius given, and
+each method's SMAPE over the image, inside the contact-shadow pixels and over the pixels the
+reference lights (smape_lit: without the pixels whose reference is 0) against geometric's at the
 same size and radius.
 
 Why: the default radius, 30 px, is the value for 1080p (PdfsimParams.spatial_radius). The study's
@@ -47,8 +48,8 @@ def main():
         ap.error("--sizes WxH,..., --radii and --seeds: comma-separated numbers")
     os.environ.setdefault("VK_DRIVER_FILES", "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
     rows = []
-    print("%-8s %-6s %-7s | %-9s %-9s | %-8s %-8s | %-8s %-8s" % (
-        "size", "radius", "1920-eq", "geo", "geo shad", "pdfsim/g", "hybrid/g", "pdf shad", "hyb shad"))
+    print("%-8s %-6s %-7s | %-9s %-9s | %-8s %-8s | %-8s %-8s | %-8s %-8s" % (
+        "size", "radius", "1920-eq", "geo", "geo shad", "pdfsim/g", "hybrid/g", "pdf shad", "hyb shad", "pdf lit", "hyb lit"))
     for w, h in sizes:
         for radius in radii:
             m = {}
@@ -59,16 +60,20 @@ def main():
                                 size=(w, h), warmup=16, trace=512)["trace"]["summary"] for seed in seeds]
                 m[method] = dict(smape=sum(x["smape"] for x in s) / len(s),
                                  smape_contact=sum(x["smape_contact"] for x in s) / len(s),
-                                 bias_contact=sum(x["bias_contact"] for x in s) / len(s))
+                                 bias_contact=sum(x["bias_contact"] for x in s) / len(s),
+                                 smape_lit=sum(x["smape_lit"] for x in s) / len(s))
             g = m["geometric"]
             row = dict(scene=a.scene, width=w, height=h, radius=radius, radius_at_1920=radius * 1920.0 / w, seeds=seeds, methods=m,
                        pdfsim_ratio=m["pdfsim"]["smape"] / g["smape"], hybrid_ratio=m["hybrid"]["smape"] / g["smape"],
                        pdfsim_contact_ratio=m["pdfsim"]["smape_contact"] / g["smape_contact"],
-                       hybrid_contact_ratio=m["hybrid"]["smape_contact"] / g["smape_contact"])
+                       hybrid_contact_ratio=m["hybrid"]["smape_contact"] / g["smape_contact"],
+                       pdfsim_lit_ratio=m["pdfsim"]["smape_lit"] / g["smape_lit"],
+                       hybrid_lit_ratio=m["hybrid"]["smape_lit"] / g["smape_lit"])
             rows.append(row)
-            print("%-8s %-6g %-7.0f | %.4f    %.4f    | %.3f    %.3f    | %.3f    %.3f" % (
+            print("%-8s %-6g %-7.0f | %.4f    %.4f    | %.3f    %.3f    | %.3f    %.3f    | %.3f    %.3f" % (
                 "%dx%d" % (w, h), radius, row["radius_at_1920"], g["smape"], g["smape_contact"], row["pdfsim_ratio"],
-                row["hybrid_ratio"], row["pdfsim_contact_ratio"], row["hybrid_contact_ratio"]), flush=True)
+                row["hybrid_ratio"], row["pdfsim_contact_ratio"], row["hybrid_contact_ratio"], row["pdfsim_lit_ratio"],
+                row["hybrid_lit_ratio"]), flush=True)
     with open(os.path.join(a.out, "radius.json"), "w") as f:
         json.dump(rows, f, indent=1)
 

@@ -135,6 +135,11 @@ def scene_quality(rows, scene, variant="default"):
             best = min(inside, key=lambda r: r["smape_contact"])
             res["pdfsim_contact"] = (_ratio(best["smape_contact"], g["smape_contact"]), _mode_name(best),
                                      best["smape_contact"], g["smape_contact"])
+    # The image readings without the pixels whose reference is 0 (smape_lit; absent in old records).
+    for m in ("pdfsim", "hybrid"):
+        x = _default(rows, scene, m, 1.0, variant=variant)
+        if x and x.get("smape_lit") is not None and g.get("smape_lit"):
+            res[m + "_lit"] = (_ratio(x["smape_lit"], g["smape_lit"]), _mode_name(x), x["smape_lit"], g["smape_lit"])
     h = _default(rows, scene, "hybrid", 1.0, variant=variant)
     if h:
         res["hybrid_image"] = (_ratio(h["smape"], g["smape"]), _mode_name(h), h["smape"], g["smape"])
@@ -272,7 +277,9 @@ def _quality_table(q):
     for key, name, goal in (("pdfsim_image", "best pdfsim mode, SMAPE over the image", 0.55),
                             ("pdfsim_contact", "best pdfsim mode, SMAPE inside the contact-shadow pixels", 0.25),
                             ("hybrid_image", "hybrid (defaults), SMAPE over the image", 0.7),
-                            ("hybrid_image_best", "best hybrid mode, SMAPE over the image", 0.7)):
+                            ("hybrid_image_best", "best hybrid mode, SMAPE over the image", 0.7),
+                            ("pdfsim_lit", "pdfsim (defaults), SMAPE over the pixels the reference lights (R > 0)", 0.55),
+                            ("hybrid_lit", "hybrid (defaults), SMAPE over the pixels the reference lights (R > 0)", 0.7)):
         v = q.get(key)
         if v:
             L.append("| %s | <= %.2f x geometric | %.3f x | %s | %.4f / %.4f | %s |" % (

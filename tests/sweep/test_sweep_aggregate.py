@@ -239,6 +239,12 @@ class TargetsTest(unittest.TestCase):
         self.assertAlmostEqual(q["hybrid_image"][0], 0.8)
         q = targets.scene_quality(rows, "detail")
         self.assertAlmostEqual(q["pdfsim_image"][0], 0.5)
+        self.assertNotIn("pdfsim_lit", q)  # no smape_lit in these rows
+        for r in rows:
+            r["smape_lit"] = {"geometric": 0.25, "pdfsim": 0.2, "hybrid": 0.15}[r["method"]]
+        q = targets.scene_quality(rows, "detail")
+        self.assertAlmostEqual(q["pdfsim_lit"][0], 0.8)
+        self.assertAlmostEqual(q["hybrid_lit"][0], 0.6)
         self.assertAlmostEqual(targets.contact_quality(rows)["pdfsim_image"][0], 0.9)
         md = targets.markdown(rows, [])
         self.assertIn("## Detail scene, 1 rpp with visibility reuse, radius 2 px", md)
