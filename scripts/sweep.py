@@ -109,8 +109,9 @@ def _list_arg(ap, name, value, allowed):
 
 
 def is_picture(run):
-    """Runs whose last-frame images chart 4 shows: contact and glossy, 1 and 2 rpp, defaults, seed 1."""
-    return (run["part"] == "main" and run["scene"] in ("contact", "glossy") and run["seed"] == 1
+    """Runs whose last-frame images chart 4 shows: contact, detail and glossy, 1 and 2 rpp, defaults,
+    seed 1."""
+    return (run["part"] == "main" and run["scene"] in sweep_plan.PICTURE_SCENES and run["seed"] == 1
             and run["variant"] == "default" and run["visibility"] == "reuse" and run["rpp"] in (1.0, 2.0)
             and run["normalization"] == "inv_m" and run["bias_correction"] == "off")
 

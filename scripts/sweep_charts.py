@@ -5,7 +5,7 @@ and the last-frame images of the picture runs:
   <mode>_smape_vs_rpp    2. SMAPE (image and contact-shadow pixels) against the shadow rays traced per pixel
   <mode>_temporal        3. animated scene: error by pixel age (disocclusion), error over frames with and
                             without the moving-light count reduction; contact scene: cold start
-  <mode>_pictures        4. crops of contact shadows and glossy highlights per method next to the
+  <mode>_pictures        4. crops of contact shadows (contact, detail) and glossy highlights per method next to the
                             reference, and signed-error maps (L - R, one symmetric scale per scene),
                             at 1 rpp; <mode>_pictures_rpp2 the same at 2 rpp (where the darkening shows)
   <mode>_scaling         timings over pixels, neighbours and light count
@@ -251,7 +251,7 @@ def chart_pictures(pictures, base, rpp=1.0):
         b, r = os.path.join(folder, "beauty.f32"), os.path.join(folder, "reference.f32")
         if run["rpp"] == rpp and os.path.exists(b) and os.path.exists(r):
             have.setdefault(run["scene"], {})[run["method"]] = (b, r, run)
-    scenes = [s for s in ("contact", "glossy") if s in have]
+    scenes = [s for s in sweep_plan.PICTURE_SCENES if s in have]
     methods = [m for m in sweep_plan.METHODS if any(m in have[s] for s in scenes)]
     if not scenes:
         # The raw images are not committed: a fresh checkout's --charts-only keeps the committed chart.

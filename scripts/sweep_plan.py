@@ -17,6 +17,9 @@ import json
 
 METHODS = ["none", "geometric", "material", "lin", "pdfsim", "hybrid"]
 SCENES = ["contact", "glossy", "materials", "animated", "detail"]  # the sample's built-in scenes
+# The scenes chart 4 shows (sweep_charts.chart_pictures), in its column order: contact shadows
+# (contact, detail), then highlights (glossy).
+PICTURE_SCENES = ("contact", "detail", "glossy")
 NORMALIZATIONS = ["inv_m", "pairwise", "pairwise_soft"]
 BIAS_CORRECTIONS = ["off", "ray_traced"]
 RPPS = [1.0, 1.25, 1.5, 1.75, 2.0]
