@@ -26,6 +26,21 @@ from traced_runs import run as traced_run
 METHODS = ["geometric", "pdfsim", "hybrid"]
 
 
+def _mean(xs):
+    """Mean over seeds of a summary field; None when a seed lacks it (the trace's -1: an empty mask;
+    missing: a record written before the field existed). A bias can be negative, so only -1 itself
+    marks an empty mask."""
+    return None if any(x is None or x == -1.0 for x in xs) else sum(xs) / len(xs)
+
+
+def _ratio(a, b):
+    return a / b if a is not None and b else None
+
+
+def _f(v, fmt="%.3f"):
+    return "-" if v is None else fmt % v
+
+
 def size_arg(text):
     w, h = text.lower().split("x")
     return int(w), int(h)
@@ -58,22 +73,18 @@ def main():
                 out = os.path.join(a.out, "%dx%d" % (w, h))
                 s = [traced_run(a.exe, out, a.scene, ["--method", method, "--radius", "%g" % radius], 32, seed,
                                 size=(w, h), warmup=16, trace=512)["trace"]["summary"] for seed in seeds]
-                m[method] = dict(smape=sum(x["smape"] for x in s) / len(s),
-                                 smape_contact=sum(x["smape_contact"] for x in s) / len(s),
-                                 bias_contact=sum(x["bias_contact"] for x in s) / len(s),
-                                 smape_lit=sum(x["smape_lit"] for x in s) / len(s))
+                m[method] = {k: _mean([x.get(k) for x in s]) for k in ("smape", "smape_contact", "bias_contact",
+                                                                            "smape_lit")}
             g = m["geometric"]
-            row = dict(scene=a.scene, width=w, height=h, radius=radius, radius_at_1920=radius * 1920.0 / w, seeds=seeds, methods=m,
-                       pdfsim_ratio=m["pdfsim"]["smape"] / g["smape"], hybrid_ratio=m["hybrid"]["smape"] / g["smape"],
-                       pdfsim_contact_ratio=m["pdfsim"]["smape_contact"] / g["smape_contact"],
-                       hybrid_contact_ratio=m["hybrid"]["smape_contact"] / g["smape_contact"],
-                       pdfsim_lit_ratio=m["pdfsim"]["smape_lit"] / g["smape_lit"],
-                       hybrid_lit_ratio=m["hybrid"]["smape_lit"] / g["smape_lit"])
+            row = dict(scene=a.scene, width=w, height=h, radius=radius, radius_at_1920=radius * 1920.0 / w, seeds=seeds, methods=m)
+            for method in ("pdfsim", "hybrid"):
+                for key, field in (("", "smape"), ("_contact", "smape_contact"), ("_lit", "smape_lit")):
+                    row["%s%s_ratio" % (method, key)] = _ratio(m[method][field], g[field])
             rows.append(row)
-            print("%-8s %-6g %-7.0f | %.4f    %.4f    | %.3f    %.3f    | %.3f    %.3f    | %.3f    %.3f" % (
-                "%dx%d" % (w, h), radius, row["radius_at_1920"], g["smape"], g["smape_contact"], row["pdfsim_ratio"],
-                row["hybrid_ratio"], row["pdfsim_contact_ratio"], row["hybrid_contact_ratio"], row["pdfsim_lit_ratio"],
-                row["hybrid_lit_ratio"]), flush=True)
+            print("%-8s %-6g %-7.0f | %-9s %-9s | %-8s %-8s | %-8s %-8s | %-8s %-8s" % (
+                "%dx%d" % (w, h), radius, row["radius_at_1920"], _f(g["smape"], "%.4f"), _f(g["smape_contact"], "%.4f"),
+                _f(row["pdfsim_ratio"]), _f(row["hybrid_ratio"]), _f(row["pdfsim_contact_ratio"]),
+                _f(row["hybrid_contact_ratio"]), _f(row["pdfsim_lit_ratio"]), _f(row["hybrid_lit_ratio"])), flush=True)
     with open(os.path.join(a.out, "radius.json"), "w") as f:
         json.dump(rows, f, indent=1)
 

@@ -234,6 +234,10 @@ def config_rows(runs_and_records):
         row.update(_timing_fields(records))
         for name in PLAIN + list(MASKED) + ["flicker", "recover_frames"]:
             row[name] = _mean(s[name] for s in sums)
+        # smape_lit is missing from records older than the field: a row pools it over every seed
+        # or leaves it empty, never over fewer seeds than its smape.
+        if any(s["smape_lit"] is None for s in sums):
+            row["smape_lit"] = None
         row["smape_sd"] = _sd([s["smape"] for s in sums])
         row["bias_sd"] = _sd([s["bias"] for s in sums])
         row["reference_samples"] = sums[0]["reference_samples"]

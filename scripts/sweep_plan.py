@@ -10,6 +10,7 @@ falls on every method alike: the frame-time ratios are read from it. Each timing
 its spatial pass against the geometric heuristic's on the same inputs, interleaved in one
 submission (`paired` pairs, the sample's --paired-spatial-timing): the heuristics differ only in
 that pass, so this paired ratio resolves what the separate runs' frame times cannot on a shared CPU.
+The scaling part's image-size runs time their spatial pass the same way (_scaling_runs).
 """
 import hashlib
 import itertools

@@ -202,7 +202,8 @@ def _min_or_median(r, name):
 def scaling(srows):
     """Per method: spatial ms per pixel over sizes, linear fit of spatial ms over k, frame ms over
     lights; all from the minimum over frames (ms_*_min; the median where a row has none): the
-    scaling runs are short and a loaded machine moves their medians more than the shape."""
+    scaling runs are short and a loaded machine moves their medians more than the shape. `paired`:
+    per size, the spatial pass against geometric's timed in one submission (rows that have it)."""
     out = []
     base = {}
     for m in sorted({r["method"] for r in srows}):
@@ -273,15 +274,20 @@ def _radius_section(rows, scene):
 
 
 def _quality_table(q):
+    # The *_lit rows are readings beside the issue's targets (the defaults' SMAPE without the
+    # pixels whose reference is 0), not targets: no goal, no verdict.
     L = ["| target | goal | measured | mode | SMAPE (method / geometric) | verdict |", "|---|---|---|---|---|---|"]
     for key, name, goal in (("pdfsim_image", "best pdfsim mode, SMAPE over the image", 0.55),
                             ("pdfsim_contact", "best pdfsim mode, SMAPE inside the contact-shadow pixels", 0.25),
                             ("hybrid_image", "hybrid (defaults), SMAPE over the image", 0.7),
                             ("hybrid_image_best", "best hybrid mode, SMAPE over the image", 0.7),
-                            ("pdfsim_lit", "pdfsim (defaults), SMAPE over the pixels the reference lights (R > 0)", 0.55),
-                            ("hybrid_lit", "hybrid (defaults), SMAPE over the pixels the reference lights (R > 0)", 0.7)):
+                            ("pdfsim_lit", "reading: pdfsim (defaults), SMAPE over the pixels the reference lights (R > 0)", None),
+                            ("hybrid_lit", "reading: hybrid (defaults), SMAPE over the pixels the reference lights (R > 0)", None)):
         v = q.get(key)
-        if v:
+        if goal is None:
+            if v:
+                L.append("| %s | - | %.3f x | %s | %.4f / %.4f | - (a reading, not a target) |" % (name, v[0], v[1], v[2], v[3]))
+        elif v:
             L.append("| %s | <= %.2f x geometric | %.3f x | %s | %.4f / %.4f | %s |" % (
                 name, goal, v[0], v[1], v[2], v[3], _verdict(v[0], goal)))
         else:

@@ -134,6 +134,28 @@ class PoolingTest(unittest.TestCase):
         self.assertAlmostEqual(r["ms_spatial"], 2.0)
         self.assertIsNone(r["smape_glossy"])
 
+    def test_smape_lit_over_every_seed_or_none(self):
+        # Seed 1's record has smape_lit (0.3 where lit_pixels > 0), seed 2's is older and lacks it:
+        # the row must not read seed 1's value as the configuration's.
+        r1 = record([0.5] * 4, smape_lit=0.3, lit_pixels=7)
+        r2 = record([0.4] * 4, seed=2)
+        rows = agg.config_rows([(run(seed=1), r1), (run(seed=2), r2)])
+        self.assertIsNone(rows[0]["smape_lit"])
+        self.assertAlmostEqual(rows[0]["smape"], 0.45)
+        r2 = record([0.4] * 4, seed=2, smape_lit=0.1, lit_pixels=7)
+        self.assertAlmostEqual(agg.config_rows([(run(seed=1), r1), (run(seed=2), r2)])[0]["smape_lit"], 0.2)
+
+    def test_picture_runs(self):
+        # Chart 4's runs: contact, detail and glossy at 1 and 2 rpp with the defaults, seed 1 only.
+        import sweep
+        for scene in ("contact", "detail", "glossy"):
+            self.assertTrue(sweep.is_picture(run(scene=scene)), scene)
+            self.assertTrue(sweep.is_picture(run(scene=scene, rpp=2.0)), scene)
+            self.assertFalse(sweep.is_picture(run(scene=scene, seed=2)), scene)
+        self.assertFalse(sweep.is_picture(run(scene="animated")))
+        self.assertFalse(sweep.is_picture(run(variant="r2")))
+        self.assertTrue(any(r["scene"] == "detail" and sweep.is_picture(r) for r in plan.plan("study")))
+
     def test_configurations_stay_apart(self):
         pairs = [(run(seed=1), record([0.4] * 4)), (run(seed=1, rpp=2.0), record([0.2] * 4))]
         self.assertEqual(len(agg.config_rows(pairs)), 2)
@@ -245,6 +267,8 @@ class TargetsTest(unittest.TestCase):
         q = targets.scene_quality(rows, "detail")
         self.assertAlmostEqual(q["pdfsim_lit"][0], 0.8)
         self.assertAlmostEqual(q["hybrid_lit"][0], 0.6)
+        self.assertIn("| reading: hybrid (defaults), SMAPE over the pixels the reference lights (R > 0) | - | 0.600 x |",
+                      targets.markdown(rows, []))
         self.assertAlmostEqual(targets.contact_quality(rows)["pdfsim_image"][0], 0.9)
         md = targets.markdown(rows, [])
         self.assertIn("## Detail scene, 1 rpp with visibility reuse, radius 2 px", md)
