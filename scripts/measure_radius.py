@@ -21,6 +21,7 @@ import argparse
 import json
 import os
 
+from sweep_targets import _f, _ratio  # the sweep's own formatting and ratio (None-safe)
 from traced_runs import run as traced_run
 
 METHODS = ["geometric", "pdfsim", "hybrid"]
@@ -31,14 +32,6 @@ def _mean(xs):
     missing: a record written before the field existed). A bias can be negative, so only -1 itself
     marks an empty mask."""
     return None if any(x is None or x == -1.0 for x in xs) else sum(xs) / len(xs)
-
-
-def _ratio(a, b):
-    return a / b if a is not None and b else None
-
-
-def _f(v, fmt="%.3f"):
-    return "-" if v is None else fmt % v
 
 
 def size_arg(text):

@@ -320,6 +320,11 @@ class TargetsTest(unittest.TestCase):
                 self.assertEqual("--paired-spatial-timing" in a, want, (mode, r))
                 sized += r["part"] == "scaling" and want
             self.assertEqual(sized, len(s["sizes"]) * len(s["methods"]) * s.get("repeats", 1), mode)
+        # Stated independently for the study: exactly its three image sizes at the scene's own light
+        # count carry the pairs, never a light-count point.
+        paired = {(r["width"], r["height"], r["vpls"]) for r in plan.plan("study")
+                  if r["part"] == "scaling" and r.get("paired")}
+        self.assertEqual(paired, {(80, 45, None), (160, 90, None), (320, 180, None)})
 
     def test_scaling_paired_by_size(self):
         # Per size the paired ratio and its interval, and the largest over the smallest ratio.
