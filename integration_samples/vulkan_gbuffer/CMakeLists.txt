@@ -13,7 +13,7 @@ set(_vgb_spirv_dir "${CMAKE_CURRENT_BINARY_DIR}/spirv")
 set(_vgb_shader_targets "")
 # Every pass from both languages: compute.comp / compute.hlsl once per pass (VGB_PASS, passes.h),
 # gbuffer.glsl / gbuffer.hlsl once per stage. Outputs: spirv/<name>.<glsl|hlsl>.spv.
-set(_vgb_passes initial=1 temporal=2 spatial=3 shade=4 reference=5)
+set(_vgb_passes initial=1 temporal=2 spatial=3 shade=4 reference=5 presample=6)
 # HLSL also through DXC where the build has it (scripts/install-deps.sh fetches it; the
 # compilers' CMake entry sets PDFSIM_HLSL_COMPILERS): --shader-lang dxc loads
 # spirv/<name>.hlsl.dxc-hv2021.spv.

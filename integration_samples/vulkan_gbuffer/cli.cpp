@@ -28,6 +28,10 @@ const char* usage_text() {
            "  --neighbors K         spatial neighbours 0..16; default 4\n"
            "  --radius PX           spatial radius in pixels 1..4096; default 30\n"
            "  --vpls N              virtual point lights per scene 1..4000000; default: the scene's (1M)\n"
+           "  --light-tiles T       presample T tiles of light samples per frame and draw each 8x8 block's\n"
+           "                        initial candidates from one of them (0..4096; 0: off, the alias table\n"
+           "                        directly); default 0; 128 is the usual choice\n"
+           "  --light-tile-size S   VPLs per tile 8..65536; default 1024 (tiles x size at most 4194304)\n"
            "  --out DIR             output folder; default ./pdfsim_vgb_out\n"
            "  --reference           render the converged reference (full visibility, no reuse)\n"
            "  --reference-samples N light samples per pixel for --reference 1..1048576; default 1024\n"
@@ -140,6 +144,8 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--neighbors") o.neighbors = static_cast<uint32_t>(parse_int(a, value(), 0, 16));
         else if (a == "--radius") o.radius = parse_float(a, value(), 1.0f, 4096.0f);
         else if (a == "--vpls") o.vpls = parse_int(a, value(), 1, 4000000);
+        else if (a == "--light-tiles") o.light_tiles = static_cast<uint32_t>(parse_int(a, value(), 0, 4096));
+        else if (a == "--light-tile-size") o.light_tile_size = static_cast<uint32_t>(parse_int(a, value(), 8, 65536));
         else if (a == "--out") o.out = value();
         else if (a == "--reference") o.reference = true;
         else if (a == "--reference-samples") o.reference_samples = static_cast<uint32_t>(parse_int(a, value(), 1, 1048576));
@@ -184,6 +190,9 @@ Options parse_command_line(int argc, char** argv) {
     if (o.neighbor_scaling_timing > 0 && o.reference)
         throw UsageError("--neighbor-scaling-timing: cannot be combined with --reference (it times ReSTIR's spatial pass)");
     if (!o.reference_cache.empty() && o.trace_reference == 0) throw UsageError("--reference-cache: needs --trace-reference N");
+    if (uint64_t(o.light_tiles) * o.light_tile_size > 4194304u)
+        throw UsageError("--light-tiles x --light-tile-size: " + std::to_string(uint64_t(o.light_tiles) * o.light_tile_size) +
+                         " entries, more than 4194304 (80 MiB of tiles)");
     return o;
 }
 

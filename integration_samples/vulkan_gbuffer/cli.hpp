@@ -31,6 +31,11 @@ struct Options {
     uint32_t neighbors = 4;            // k: spatial neighbours (PdfsimParams.spatial_samples)
     float radius = 30.0f;              // spatial radius in pixels (PdfsimParams.spatial_radius)
     int64_t vpls = -1;                 // VPLs per scene (-1: the scene's own count, default 1M)
+    // Presampled light tiles (scene_lights.h "Light tiles"): tiles drawn per frame (0 = off: the
+    // initial pass samples the alias table itself) and VPLs per tile. 128 x 1024 are the defaults
+    // of the method's authors' code (docs/sources.md).
+    uint32_t light_tiles = 0;
+    uint32_t light_tile_size = 1024;
     std::string out = "pdfsim_vgb_out";  // output folder, relative to the working directory
     bool reference = false;            // render the converged reference instead of ReSTIR
     uint32_t reference_samples = 1024; // light samples per pixel of --reference

@@ -23,7 +23,7 @@ static_assert(VGB_GBUFFER_PLANES == 5, "one colour target per G-buffer plane");
 }  // namespace
 
 const char* pass_name(int pass) {
-    static const char* names[kPassCount] = {"gbuffer", "initial", "temporal", "spatial", "shade", "reference"};
+    static const char* names[kPassCount] = {"gbuffer", "initial", "temporal", "spatial", "shade", "reference", "presample"};
     return pass >= 0 && pass < kPassCount ? names[pass] : "?";
 }
 
@@ -75,6 +75,8 @@ Renderer::Renderer(Context& ctx, const RendererConfig& cfg, const FrameContext& 
     ensure_buffer(VGB_B_BEAUTY, px * 16);
     ensure_buffer(VGB_B_DEBUG, px * 16 * VGB_DEBUG_PLANES);
     ensure_buffer(VGB_B_REFERENCE, px * 32);
+    ensure_buffer(VGB_B_LIGHT_TILES, std::max<VkDeviceSize>(1, VkDeviceSize(cfg.light_tiles) * cfg.light_tile_size) *
+                                         sizeof(SceneLightTileEntry));
     // The frame constants are written by the host before every submission: one block per pass
     // (each with its FrameContext::params), bound at a dynamic offset.
     const VkDeviceSize align = std::max<VkDeviceSize>(1, ctx_.props.limits.minStorageBufferOffsetAlignment);
@@ -470,7 +472,10 @@ void Renderer::dispatch(VkCommandBuffer cmd, PassId pass) {
     if (queries_) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 2 * pass);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_[pass]);
     bind(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass);
-    vkCmdDispatch(cmd, (cfg_.width + kGroup - 1) / kGroup, (cfg_.height + kGroup - 1) / kGroup, 1);
+    // The presampling pass runs over (tile entries, tiles), every other pass over the pixels.
+    const bool tiles = pass == kPassPresample;
+    const uint32_t gx = tiles ? cfg_.light_tile_size : cfg_.width, gy = tiles ? cfg_.light_tiles : cfg_.height;
+    vkCmdDispatch(cmd, (gx + kGroup - 1) / kGroup, (gy + kGroup - 1) / kGroup, 1);
     // The next pass reads what this one wrote (and may overwrite what it read).
     barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
@@ -495,6 +500,10 @@ void Renderer::render(const VgbFrameConstants& c, const FrameContext& frame, boo
     begin_frame(cmd, c, frame);
     record_gbuffer(cmd);
     std::vector<PassId> passes{kPassGbuffer};
+    if (restir && cfg_.light_tiles > 0) {
+        dispatch(cmd, kPassPresample);
+        passes.push_back(kPassPresample);
+    }
     if (restir)
         for (PassId p : {kPassInitial, kPassTemporal, kPassSpatial, kPassShade}) {
             dispatch(cmd, p);

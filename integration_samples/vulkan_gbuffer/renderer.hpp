@@ -4,6 +4,7 @@
 // Pass order of a frame (renderer.cpp records it in this order, one command buffer):
 //   gbuffer    raster the scene into 5 RGBA32F targets + depth, copy them into this frame's
 //              G-buffer slot (the previous frame's stays in the other slot)
+//   presample  with --light-tiles only: fill the light tiles with this frame's alias-table draws
 //   initial    pdfsim_initial_sampling: RIS over M candidates, visibility reuse
 //   temporal   pdfsim_temporal_resampling with the history at the reprojected pixel
 //   spatial    pdfsim_spatial_resampling over k neighbours (the heuristic under test)
@@ -36,7 +37,8 @@ namespace vgb {
 struct SceneStaticData;
 struct SceneFrameData;
 
-enum PassId { kPassGbuffer, kPassInitial, kPassTemporal, kPassSpatial, kPassShade, kPassReference, kPassCount };
+// kPassPresample comes last so the older passes keep their numbers (records name passes, pass_name()).
+enum PassId { kPassGbuffer, kPassInitial, kPassTemporal, kPassSpatial, kPassShade, kPassReference, kPassPresample, kPassCount };
 
 // Parameter sets one Renderer::time_spatial_sets call can time (a constants block each; the
 // neighbour series times 9: k = 0..8).
@@ -51,6 +53,9 @@ struct RendererConfig {
     // Shadow rays through the device's acceleration structure (spirv/<pass>.rq.<lang>.spv and
     // binding VGB_B_TLAS) instead of the shader BVH; needs Context::ray_query.
     bool ray_query = false;
+    // Presampled light tiles (--light-tiles; 0 = off) and entries per tile (--light-tile-size):
+    // the light-tile buffer holds light_tiles * light_tile_size entries (one when off).
+    uint32_t light_tiles = 0, light_tile_size = 0;
 };
 
 // One per-pixel buffer in the memory report.

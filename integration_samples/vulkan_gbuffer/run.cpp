@@ -185,7 +185,7 @@ int run(const Options& o) {
     // SPIR-V file names: spirv/<pass>.glsl.spv, .hlsl.spv (glslang) and .hlsl.dxc-hv2021.spv (DXC);
     // the ray-query builds of the compute passes insert .rq (spirv/<pass>.rq.glsl.spv).
     Renderer renderer(ctx, RendererConfig{o.width, o.height, spirv_dir(), o.shader_lang == "dxc" ? "hlsl.dxc-hv2021" : o.shader_lang,
-                                          ray_query},
+                                          ray_query, o.light_tiles, o.light_tile_size},
                       frame);
     renderer.upload_static(static_data);
 
@@ -193,7 +193,8 @@ int run(const Options& o) {
     c.sizes = pdfsim_uint4(o.width, o.height, static_cast<uint32_t>(static_data.vpls.size()), 0u);
     const uint32_t quarters = static_cast<uint32_t>(std::lround((o.rpp - 1.0f) * 4.0f));
     c.modes = pdfsim_uint4(quarters, o.adaptive ? 1u : 0u, o.writeback ? 1u : 0u, o.visibility_reuse ? 0u : 1u);
-    c.options = pdfsim_uint4(frame.spatial_lobes() == SpatialLobes::previous_frame ? 1u : 0u, 0u, 0u, 0u);
+    c.options = pdfsim_uint4(frame.spatial_lobes() == SpatialLobes::previous_frame ? 1u : 0u, o.light_tiles,
+                             o.light_tiles > 0 ? o.light_tile_size : 0u, 0u);
     const float aspect = float(o.width) / float(o.height);
 
     // ---- error trace: a reference at every frame's primary hits (trace_metrics.hpp) ---------------
@@ -481,6 +482,8 @@ int run(const Options& o) {
     rec["neighbors"] = o.neighbors;
     rec["radius"] = o.radius;
     rec["vpls"] = static_data.vpls.size();
+    rec["light_tiles"] = o.light_tiles;
+    rec["light_tile_size"] = o.light_tiles > 0 ? o.light_tile_size : 0u;
     rec["shader_lang"] = o.shader_lang;
     rec["shadow_rays"] = ray_query ? "ray_query" : "bvh";
     rec["spatial_lobes"] = o.spatial_lobes;

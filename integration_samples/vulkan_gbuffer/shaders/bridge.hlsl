@@ -28,6 +28,7 @@ VGB_DECLARE(5, SceneMaterial, g_materials)
 VGB_DECLARE(6, SceneRectLight, g_lights)
 VGB_DECLARE(7, SceneVpl, g_vpls)
 VGB_DECLARE(8, SceneAliasEntry, g_alias)
+VGB_DECLARE(29, SceneLightTileEntry, g_light_tiles)
 VGB_DECLARE(9, float4, g_gbuffer0)
 VGB_DECLARE(10, float4, g_gbuffer1)
 VGB_DECLARE(11, float4, g_gbuffer2)
@@ -51,7 +52,7 @@ VGB_DECLARE(27, float4, g_debug)
 VGB_DECLARE(28, float4, g_reference)
 #endif
 // The literal slots above are VGB_B_* (frame_constants.h); register(u##b) needs literals.
-#if VGB_B_REFERENCE != 28 || VGB_B_GBUFFER != 9 || VGB_B_GBUFFER_PREV != 14 || VGB_B_INITIAL != 19
+#if VGB_B_REFERENCE != 28 || VGB_B_LIGHT_TILES != 29 || VGB_B_GBUFFER != 9 || VGB_B_GBUFFER_PREV != 14 || VGB_B_INITIAL != 19
 #error "bridge.hlsl: binding numbers out of step with frame_constants.h"
 #endif
 
@@ -60,8 +61,8 @@ VGB_DECLARE(28, float4, g_reference)
 // has no RayQuery): as in bridge.glsl, shadow rays go through the device's acceleration structure
 // over g_bvh_triangles (primitive i is g_bvh_triangles[i]); the geometry is not opaque, so every
 // candidate comes here and the origin's own triangle is skipped.
-[[vk::binding(29, 0)]] RaytracingAccelerationStructure g_tlas : register(t29);
-#if VGB_B_TLAS != 29
+[[vk::binding(30, 0)]] RaytracingAccelerationStructure g_tlas : register(t30);
+#if VGB_B_TLAS != 30
 #error "bridge.hlsl: the acceleration structure's binding is out of step with frame_constants.h"
 #endif
 bool vgb_ray_query_any_hit(float3 o, float3 d, float tmax, uint skip)

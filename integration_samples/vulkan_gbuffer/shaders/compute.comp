@@ -1,5 +1,5 @@
 // compute.comp - GLSL entry of every compute pass: built once per pass with -DVGB_PASS=<n>
-// (passes.h), 8 x 8 pixels per workgroup.
+// (passes.h), 8 x 8 pixels per workgroup (the presampling pass: 8 x 8 tile entries).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #ifdef VGB_RAY_QUERY
@@ -12,6 +12,9 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 void main()
 {
     uvec2 pixel = gl_GlobalInvocationID.xy;
+#if VGB_PASS == VGB_PASS_PRESAMPLE
+    vgb_pass_presample(pixel);  // over (entries, tiles), not pixels: it checks its own bounds
+#else
     if (pixel.x >= vgb_width() || pixel.y >= vgb_height()) return;
 #if VGB_PASS == VGB_PASS_INITIAL
     vgb_pass_initial(pixel);
@@ -25,5 +28,6 @@ void main()
     vgb_pass_reference(pixel);
 #else
 #error "compute.comp: define VGB_PASS (passes.h)"
+#endif
 #endif
 }

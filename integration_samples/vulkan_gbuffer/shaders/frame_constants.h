@@ -34,9 +34,10 @@
 #define VGB_B_BEAUTY 26          // float4[pixels]: linear radiance (W m^-2 sr^-1), a = 1
 #define VGB_B_DEBUG 27           // float4[VGB_DEBUG_PLANES * pixels]: debug views (VGB_DEBUG_*)
 #define VGB_B_REFERENCE 28       // float4[2 * pixels]: reference sums (rgb, count) and (lum^2, 0, 0, 0)
-#define VGB_BINDING_COUNT 29
+#define VGB_B_LIGHT_TILES 29     // SceneLightTileEntry[tiles * tile size]: this frame's presampled light tiles (--light-tiles; 1 entry when off)
+#define VGB_BINDING_COUNT 30
 // The ray-query build (VGB_RAY_QUERY, --shadow-rays ray-query) adds one binding after the buffers:
-#define VGB_B_TLAS 29            // acceleration structure: the BVH's triangles, one instance (acceleration_structure.hpp)
+#define VGB_B_TLAS 30            // acceleration structure: the BVH's triangles, one instance (acceleration_structure.hpp)
 // Candidates one ray query visits at most: each is a hit except the origin's own triangle (seen
 // once, or a few times where an implementation repeats a candidate), so 64 is never reached; it
 // bounds the loop, and reaching it reports the segment occluded (as SCENE_BVH_MAX_STEPS).
@@ -68,6 +69,17 @@
 // geometry and lighting, not reference noise).
 #define VGB_TRACE_REFERENCE_STREAM 65536u
 
+// Presampled light tiles (--light-tiles, scene_lights.h "Light tiles"): the presampling pass's
+// random stream (PDFSIM_RNG_STREAM_USER + it, above the trace's), so a tile's draws never share
+// numbers with a pixel's own streams.
+#define VGB_LIGHT_TILE_STREAM 65537u
+// The tile chooser's stream (one tile per block of pixels per frame): a hash of (block, frame).
+#define VGB_LIGHT_TILE_CHOICE_STREAM 65538u
+// Pixels per side of the block that shares one tile in a frame [chosen here: the compute
+// workgroup, 8 x 8, so one workgroup reads one tile; Wyman and Panteleev 2021 share a tile per
+// screen tile for the same reason].
+#define VGB_LIGHT_TILE_BLOCK 8u
+
 struct VgbFrameConstants
 {
     PdfsimParams params;            // the SDK's parameters of this pass (FrameContext::params); frame_index = seed * 0x9E3779B9 + frame
@@ -83,7 +95,9 @@ struct VgbFrameConstants
                                     // w: the reference's random stream (above PDFSIM_RNG_STREAM_USER)
     pdfsim_uint4 options;           // x: 1 = the spatial pass compares the previous frame's lobe states
                                     // (VGB_B_LOBES_PREV; FrameContext SpatialLobes::previous_frame,
-                                    // --spatial-lobes previous), 0 = this frame's (VGB_B_LOBES); y, z, w: 0
+                                    // --spatial-lobes previous), 0 = this frame's (VGB_B_LOBES);
+                                    // y: presampled light tiles (--light-tiles; 0 = off: the initial pass
+                                    // samples the alias table itself); z: entries per tile; w: 0
 };
 
 #endif  // VGB_FRAME_CONSTANTS_H

@@ -10,6 +10,7 @@
 #define VGB_PASS_SPATIAL 3
 #define VGB_PASS_SHADE 4
 #define VGB_PASS_REFERENCE 5
+#define VGB_PASS_PRESAMPLE 6
 
 // VGB_MAX_REFERENCE_BATCH (frame_constants.h) bounds the reference loop.
 // A pixel whose lobe history is shorter than this many frames counts as "short history" for
@@ -46,6 +47,15 @@ void vgb_pass_initial(pdfsim_uint2 pixel)
         return;
     }
     g_vgb_rays = 0u;
+    // Presampled light tiles (--light-tiles): the 8 x 8 block draws its candidates from one tile,
+    // picked afresh every frame by its own stream (independent of the candidates' numbers).
+    pdfsim_uint tiles = g_frame[0].options.y;
+    if (tiles > 0u)
+    {
+        PdfsimRng pick = pdfsim_rng_init(pixel / VGB_LIGHT_TILE_BLOCK, g_frame[0].params.frame_index,
+                                         PDFSIM_RNG_STREAM_USER + VGB_LIGHT_TILE_CHOICE_STREAM);
+        g_vgb_light_tile = scene_light_tile_pick(pdfsim_rng_next(pick), tiles);
+    }
     PdfsimInitialResult r = pdfsim_initial_sampling(s, pixel, g_frame[0].params);
     g_initial[i] = pdfsim_reservoir_pack(r.reservoir);
     g_estimator[i] = pdfsim_float4(r.estimator_dir.x, r.estimator_dir.y, r.estimator_dir.z, r.estimator_weight);
@@ -208,6 +218,23 @@ void vgb_pass_reference(pdfsim_uint2 pixel)
     }
     g_reference[i] = sum;
     g_reference[n + i] = sum2;
+}
+
+// 6. Presampling (--light-tiles, before the initial pass): entry `at.x` of tile `at.y` becomes a
+// fresh alias-table draw with its VPL's data (scene_lights.h "Light tiles"), from its own stream
+// (VGB_LIGHT_TILE_STREAM: no pixel's stream repeats it). Dispatched over (tile size, tiles).
+void vgb_pass_presample(pdfsim_uint2 at)
+{
+    pdfsim_uint tiles = g_frame[0].options.y;
+    pdfsim_uint size = g_frame[0].options.z;
+    pdfsim_uint count = g_frame[0].sizes.z;
+    if (at.x >= size || at.y >= tiles || count == 0u) return;
+    PdfsimRng rng = pdfsim_rng_init(at, g_frame[0].params.frame_index, PDFSIM_RNG_STREAM_USER + VGB_LIGHT_TILE_STREAM);
+    pdfsim_float u0 = pdfsim_rng_next(rng);
+    pdfsim_float u1 = pdfsim_rng_next(rng);
+    pdfsim_uint bin = scene_alias_bin(u0, count);
+    pdfsim_uint id = min(scene_alias_choose(g_alias[bin], bin, u1), count - 1u);
+    g_light_tiles[at.y * size + at.x] = scene_light_tile_entry(id, g_vpls[id]);
 }
 
 #endif  // VGB_PASSES_H

@@ -61,6 +61,17 @@ PdfsimLobeState vgb_lobe_unpack(PdfsimPackedLobeState p) { return pdfsim_lobe_st
 // Shadow rays traced by this invocation (every bridge visibility call), for the rays-per-pixel count.
 VGB_GLOBAL pdfsim_uint g_vgb_rays = 0u;
 
+// Presampled light tiles (--light-tiles, scene_lights.h "Light tiles"): the tile this invocation's
+// light sampling reads, set by the initial pass; VGB_NO_LIGHT_TILE (every other pass, and with
+// tiles off) samples the alias table. The reference never uses tiles.
+#define VGB_NO_LIGHT_TILE 0xffffffffu
+VGB_GLOBAL pdfsim_uint g_vgb_light_tile = VGB_NO_LIGHT_TILE;
+// The VPL of the last tile entry drawn (a copy of g_vpls[g_vgb_cached_vpl_id]): the target and
+// the visibility test that follow a draw read it here instead of from g_vpls again, which is the
+// random read the tiles exist to avoid.
+VGB_GLOBAL pdfsim_uint g_vgb_cached_vpl_id = PDFSIM_INVALID_LIGHT;
+VGB_GLOBAL SceneVpl g_vgb_cached_vpl;
+
 // One G-buffer plane (gbuffer_layout.h) at pixel index i of this or the previous frame.
 pdfsim_float4 vgb_gbuffer_plane(pdfsim_bool previous, pdfsim_uint plane, pdfsim_uint i)
 {
@@ -128,7 +139,10 @@ PdfsimSurfaceInfo pdfsim_bridge_surface_info(PdfsimBridgeSurface surface)
 pdfsim_bool vgb_load_vpl(pdfsim_uint light_id, PDFSIM_OUT(SceneVpl) vpl, PDFSIM_OUT(SceneRectLight) light)
 {
     pdfsim_uint safe = min(light_id, max(g_frame[0].sizes.z, 1u) - 1u);
-    vpl = g_vpls[safe];
+    if (light_id == g_vgb_cached_vpl_id && light_id < g_frame[0].sizes.z)
+        vpl = g_vgb_cached_vpl;
+    else
+        vpl = g_vpls[safe];
     light = g_lights[min(vpl.light, max(g_frame[0].sizes.w, 1u) - 1u)];
     return light_id < g_frame[0].sizes.z && vpl.light < g_frame[0].sizes.w;
 }
@@ -141,6 +155,22 @@ pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface surface, pdfsim_float
     source_pdf = 0.0f;
     pdfsim_uint count = g_frame[0].sizes.z;
     if (count == 0u) return false;
+    pdfsim_uint tile_size = g_frame[0].options.z;
+    if (g_vgb_light_tile != VGB_NO_LIGHT_TILE && tile_size > 0u)
+    {
+        // A presampled draw: the entry already holds an alias-table draw and its VPL (scene_lights.h).
+        SceneLightTileEntry e = g_light_tiles[scene_light_tile_slot(g_vgb_light_tile, u.x, tile_size)];
+        if (!(e.id < count)) return false;
+        g_vgb_cached_vpl_id = e.id;
+        g_vgb_cached_vpl = scene_light_tile_vpl(e);
+        SceneVpl tv;
+        SceneRectLight tl;
+        if (!vgb_load_vpl(e.id, tv, tl)) return false;
+        light_id = e.id;
+        light_uv = pdfsim_float2(tv.s, tv.t);
+        source_pdf = tv.pmf;
+        return true;
+    }
     pdfsim_uint bin = scene_alias_bin(u.x, count);
     pdfsim_uint id = scene_alias_choose(g_alias[bin], bin, u.y);
     SceneVpl vpl;

@@ -102,4 +102,16 @@ struct SceneAliasEntry
     pdfsim_uint alias;   // VPL index
 };
 
+// One entry of a presampled light tile (--light-tiles, scene_lights.h "Light tiles"): a VPL drawn
+// from the alias table, with a copy of its data, so the initial pass reads the tile's contiguous
+// entries instead of two random addresses (alias bin, VPL) per candidate.
+struct SceneLightTileEntry
+{
+    pdfsim_uint id;     // the VPL index (light_id)
+    pdfsim_float s;     // SceneVpl::s
+    pdfsim_float t;     // SceneVpl::t
+    pdfsim_uint light;  // SceneVpl::light
+    pdfsim_float pmf;   // SceneVpl::pmf: the probability of this draw (the candidate's source pmf)
+};
+
 #endif  // SCENE_LAYOUT_H

@@ -115,4 +115,54 @@ PDFSIM_FUNC pdfsim_float scene_vpl_target(SceneRectLight light, SceneVpl vpl, pd
     return pdfsim_luminance(scene_vpl_contribution(light, vpl, previous, position, n, v, material));
 }
 
+// ---- Light tiles (--light-tiles) --------------------------------------------------------------
+// Presampling [Wyman and Panteleev 2021, "Rearchitecting Spatiotemporal Resampling for
+// Production", HPG]: a pass draws T tiles of S VPLs each from the alias table (pmf_i) and copies
+// each VPL's data into its entry; the initial pass of a block of pixels then takes its candidates
+// uniformly from one tile. Every entry is an independent draw from pmf, and the tile and the entry
+// are chosen independently of it, so each candidate is distributed by pmf_i exactly as a direct
+// alias-table draw and its RIS weight keeps target / pmf_i: the estimator stays unbiased.
+// The candidates of one pixel now share a tile (two of them may be the same entry), which adds
+// correlation, not bias; S = 1024 entries against 32 candidates keeps repeats rare (39 % of
+// pixels draw some entry twice in a frame: 1 - prod over k < 32 of (1 - k / 1024)). What it buys: the
+// initial pass reads T S entries' worth of light data per frame at random addresses (in the
+// presampling pass) instead of two random reads per candidate, and its own reads stay inside
+// one tile of 20 S bytes.
+
+// A tile entry for VPL `id` (its data copied, so the initial pass need not read g_vpls).
+PDFSIM_FUNC SceneLightTileEntry scene_light_tile_entry(pdfsim_uint id, SceneVpl vpl)
+{
+    SceneLightTileEntry e;
+    e.id = id;
+    e.s = vpl.s;
+    e.t = vpl.t;
+    e.light = vpl.light;
+    e.pmf = vpl.pmf;
+    return e;
+}
+
+// The VPL an entry holds.
+PDFSIM_FUNC SceneVpl scene_light_tile_vpl(SceneLightTileEntry e)
+{
+    SceneVpl v;
+    v.s = e.s;
+    v.t = e.t;
+    v.light = e.light;
+    v.pmf = e.pmf;
+    return v;
+}
+
+// The tile (0 .. tile_count - 1) that u in [0, 1) picks; 0 when tile_count is 0.
+PDFSIM_FUNC pdfsim_uint scene_light_tile_pick(pdfsim_float u, pdfsim_uint tile_count)
+{
+    return scene_alias_bin(u, tile_count);
+}
+
+// The buffer index of the entry that u in [0, 1) picks in tile `tile` of `tile_size` entries
+// (entries of tile t are t * tile_size .. t * tile_size + tile_size - 1).
+PDFSIM_FUNC pdfsim_uint scene_light_tile_slot(pdfsim_uint tile, pdfsim_float u, pdfsim_uint tile_size)
+{
+    return tile * tile_size + scene_alias_bin(u, tile_size);
+}
+
 #endif  // SCENE_LIGHTS_H
