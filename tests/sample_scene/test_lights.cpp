@@ -279,6 +279,72 @@ TEST_CASE("Alias table: exact pmf and a chi-square test of sampling through scen
     CHECK(scene_alias_bin(0.5f, 0u) == 0u);
 }
 
+TEST_CASE("Light tiles: a candidate drawn through presampled tiles follows the VPL pmf (chi-square)", "[lights]")
+{
+    // The composition the sample runs (passes.h): the presampling pass fills T tiles of S entries
+    // with alias-table draws (scene_alias_bin, scene_alias_choose, scene_light_tile_entry); the
+    // initial pass picks a tile (scene_light_tile_pick) and an entry (scene_light_tile_slot) with
+    // numbers of its own. One candidate per fill, so the draws are independent and the test
+    // checks the marginal distribution the RIS weight target / pmf assumes.
+    Rng rng(77);
+    const size_t n = 200;
+    std::vector<double> w(n);
+    for (size_t i = 0; i < n; ++i) w[i] = (i % 7 == 2) ? 0.0 : 1.0 + 20.0 * std::pow(rng.uniform(), 4.0);
+    std::vector<SceneAliasEntry> table;
+    std::vector<float> pmf;
+    build_alias_table(w, table, pmf);
+    std::vector<SceneVpl> vpls(n);
+    for (size_t i = 0; i < n; ++i) vpls[i] = SceneVpl{float(i) / n, 0.5f, uint32_t(i % 3), pmf[i]};
+    const double total = std::accumulate(w.begin(), w.end(), 0.0);
+    const uint32_t tiles = 4, size = 16;
+    std::vector<SceneLightTileEntry> buffer(tiles * size);
+    const int draws = 200000;
+    std::vector<double> counts(n, 0.0);
+    for (int d = 0; d < draws; ++d)
+    {
+        for (uint32_t k = 0; k < tiles * size; ++k)
+        {
+            const uint32_t bin = scene_alias_bin(rng.uniformf(), uint32_t(n));
+            const uint32_t id = scene_alias_choose(table[bin], bin, rng.uniformf());
+            buffer[k] = scene_light_tile_entry(id, vpls[id]);
+        }
+        const uint32_t tile = scene_light_tile_pick(rng.uniformf(), tiles);
+        const uint32_t slot = scene_light_tile_slot(tile, rng.uniformf(), size);
+        REQUIRE(tile < tiles);
+        REQUIRE(slot >= tile * size);
+        REQUIRE(slot < (tile + 1) * size);
+        const SceneLightTileEntry e = buffer[slot];
+        REQUIRE(e.id < n);
+        // The entry carries its VPL: what the initial pass uses instead of reading g_vpls.
+        const SceneVpl v = scene_light_tile_vpl(e);
+        REQUIRE(v.s == vpls[e.id].s);
+        REQUIRE(v.t == vpls[e.id].t);
+        REQUIRE(v.light == vpls[e.id].light);
+        REQUIRE(v.pmf == vpls[e.id].pmf);
+        counts[e.id] += 1.0;
+    }
+    double chi2 = 0.0;
+    int dof = -1;
+    for (size_t i = 0; i < n; ++i)
+    {
+        const double expect = draws * w[i] / total;
+        if (w[i] == 0.0) { REQUIRE(counts[i] == 0.0); continue; }
+        REQUIRE(expect >= 5.0);
+        chi2 += (counts[i] - expect) * (counts[i] - expect) / expect;
+        ++dof;
+    }
+    // Wilson-Hilferty, as for the alias table above (about p = 1e-6 fails).
+    const double z = (std::cbrt(chi2 / dof) - (1.0 - 2.0 / (9.0 * dof))) / std::sqrt(2.0 / (9.0 * dof));
+    INFO("chi2 " << chi2 << " dof " << dof << " z " << z);
+    CHECK(z < 4.75);
+    // Edges: u at the top of [0, 1), NaN and no tiles stay in range.
+    CHECK(scene_light_tile_pick(0.99999994f, 128u) == 127u);
+    CHECK(scene_light_tile_pick(std::nanf(""), 128u) == 0u);
+    CHECK(scene_light_tile_pick(0.5f, 0u) == 0u);
+    CHECK(scene_light_tile_slot(3u, 0.99999994f, 1024u) == 3u * 1024u + 1023u);
+    CHECK(scene_light_tile_slot(3u, std::nanf(""), 1024u) == 3u * 1024u);
+}
+
 TEST_CASE("VPL counts follow area, pmf follows power, previous poses follow the keyframes", "[lights]")
 {
     const std::vector<uint32_t> c = vpl_counts_by_area({1.0, 2.0, 0.5, 1e-9}, 1000);

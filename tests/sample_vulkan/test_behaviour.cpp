@@ -106,18 +106,22 @@ TEST_CASE("sample_vulkan: contact at 1 rpp - the hybrid leaks less light into th
     CHECK(mean(diff) > 3.0 * standard_error(diff));
 }
 
-TEST_CASE("sample_vulkan: pairwise MIS with visibility-aware bias correction is unbiased on contact", "[sample_vulkan][gpu]") {
+namespace {
+// The mean of several seeds over the shadow pixels and over the image lies within 4 standard
+// errors (seed to seed, and the reference's own in quadrature) of the reference.
+void check_unbiased(const std::string& args, std::initializer_list<uint32_t> seeds) {
     REQUIRE(reference().shadow.size() > 50);
     std::vector<double> bias, image;
     double ref_mean = 0;
     const vgb::ImageRGBA& ref = reference().image;
     for (size_t i = 0; i < size_t(ref.width) * ref.height; ++i) ref_mean += luminance(ref, i);
     ref_mean /= double(size_t(ref.width) * ref.height);
-    for (uint32_t seed : {31u, 32u, 33u, 34u}) {
-        Errors e = render("--method hybrid --rpp 1 --normalization pairwise_soft --bias-correction ray_traced", seed);
+    for (uint32_t seed : seeds) {
+        Errors e = render(args, seed);
         bias.push_back(e.bias);
         image.push_back(e.image_mean / ref_mean - 1.0);
     }
+    INFO(args);
     INFO("shadow bias " << mean(bias) << " +- " << standard_error(bias) << "; image bias " << mean(image) << " +- "
                         << standard_error(image));
     // The reference's own noise (its per-pixel standard errors, averaged) adds in quadrature.
@@ -130,4 +134,20 @@ TEST_CASE("sample_vulkan: pairwise MIS with visibility-aware bias correction is 
     INFO("reference standard error: shadow " << ref_se_shadow << ", image " << ref_se_image);
     CHECK(std::fabs(mean(bias)) <= 4.0 * std::hypot(standard_error(bias), ref_se_shadow));
     CHECK(std::fabs(mean(image)) <= 4.0 * std::hypot(standard_error(image), ref_se_image));
+}
+}  // namespace
+
+TEST_CASE("sample_vulkan: pairwise MIS with visibility-aware bias correction is unbiased on contact", "[sample_vulkan][gpu]") {
+    check_unbiased("--method hybrid --rpp 1 --normalization pairwise_soft --bias-correction ray_traced", {31u, 32u, 33u, 34u});
+}
+
+// Presampled light tiles (scene_lights.h "Light tiles") change where the candidates come from,
+// not their distribution: the unbiased configuration stays unbiased with few, small tiles (16 of
+// 256 entries for 16384 VPLs, so every 8 x 8 block shares one of 16 tiles and the seeds' spread
+// carries the added correlation). Measured 2026-12-25: shadow bias +0.0012 +- 0.0012, image -0.0005 +- 0.0020 (without tiles,
+// the case above: +0.0029 +- 0.0014 and +0.0023 +- 0.0006).
+TEST_CASE("sample_vulkan: presampled light tiles keep the unbiased configuration unbiased on contact", "[sample_vulkan][gpu]") {
+    check_unbiased("--method hybrid --rpp 1 --normalization pairwise_soft --bias-correction ray_traced --light-tiles 16 "
+                   "--light-tile-size 256",
+                   {41u, 42u, 43u, 44u});
 }

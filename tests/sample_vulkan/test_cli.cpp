@@ -56,6 +56,12 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--trace-reference 64 --reference", "--trace-reference"},
         {"--reference-cache /tmp", "--reference-cache"},
         {"--trace-reference 64 --reference-cache ''", "--reference-cache"},
+        // presampled light tiles
+        {"--light-tiles -1", "--light-tiles"},
+        {"--light-tiles 4097", "--light-tiles"},
+        {"--light-tile-size 4", "--light-tile-size"},
+        {"--light-tile-size 65537", "--light-tile-size"},
+        {"--light-tiles 4096 --light-tile-size 2048", "--light-tiles x --light-tile-size"},
         // the paired spatial-pass timing
         {"--paired-spatial-timing 0", "--paired-spatial-timing"},
         {"--paired-spatial-timing 1001", "--paired-spatial-timing"},

@@ -58,6 +58,29 @@ TEST_CASE("sample_vulkan: the HLSL builds (glslang and DXC) give the GLSL build'
 #endif
 }
 
+// The presampling pass is one more shader of the same text: with --light-tiles the three builds
+// agree as above, and the tiles are really read (the image differs from the alias table's, the
+// record names the tiles and times the pass).
+TEST_CASE("sample_vulkan: with presampled light tiles the HLSL builds give the GLSL build's image", "[sample_vulkan][gpu]") {
+    const std::string tiles = "--seed 5 --light-tiles 8 --light-tile-size 64";
+    vgb::ImageRGBA g = render("tiles_glsl", tiles + " --shader-lang glsl");
+    check_agree(g, render("tiles_hlsl", tiles + " --shader-lang hlsl"));
+#ifdef VGB_HAVE_DXC
+    check_agree(g, render("tiles_dxc", tiles + " --shader-lang dxc"));
+#endif
+    CHECK(g.rgba != render("tiles_off", "--seed 5 --shader-lang glsl").rgba);
+    const std::string out = fresh_dir("tiles_record");
+    RunResult r = run_sample(std::string(kArgs) + " " + tiles + " --validate --out '" + out + "'");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    nlohmann::json rec = read_record(out);
+    CHECK(rec["light_tiles"].get<int>() == 8);
+    CHECK(rec["light_tile_size"].get<int>() == 64);
+    CHECK(rec["validation_messages"].get<int>() == 0);
+    REQUIRE(rec["pass_ms_median"].contains("presample"));
+    CHECK(rec["pass_ms_median"]["presample"].get<double>() > 0.0);
+}
+
 TEST_CASE("sample_vulkan: rays per pixel traced follow --rpp", "[sample_vulkan][gpu]") {
     // Each surface pixel with a sample traces the visibility-reuse ray, and the final ray on the
     // 2x2 rotating mask for (rpp - 1) of the pixels; pixels without any light sample trace none.
