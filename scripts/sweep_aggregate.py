@@ -26,7 +26,7 @@ REQUIRED = ["scene", "method", "visibility", "rpp", "width", "height", "frames",
             "ms_frame", "ms_initial", "ms_temporal", "ms_spatial", "ms_shade", "smape", "relmse", "bias",
             "bias_contact", "flicker", "recover_frames"]
 EXTRA = ["variant", "normalization", "bias_correction", "neighbors", "vpls", "warmup", "reference_samples",
-         "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min", "ms_spatial_min", "ms_gbuffer", "smape_sd", "bias_sd", "smape_contact",
+         "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min", "ms_spatial_min", "ms_gbuffer", "ms_presample", "smape_sd", "bias_sd", "smape_contact",
          "smape_glossy", "bias_glossy", "smape_young", "smape_changed", "bias_changed", "smape_lit", "rpp_traced",
          "load1", "others_cores", "seconds", "config"]
 COLUMNS = REQUIRED + EXTRA
@@ -37,7 +37,7 @@ COLUMNS = REQUIRED + EXTRA
 # row's ms_frame and d the mean paired difference in ms (the frame with geometric's spatial pass).
 PAIRED_COLUMNS = ["paired_pairs", "spatial_ratio_paired", "spatial_ratio_paired_lo", "spatial_ratio_paired_hi",
                   "spatial_ratio_paired_repeat_sd", "frame_ratio_paired"]
-SCALING_COLUMNS = ["part", "scene", "method", "rpp", "width", "height", "pixels", "neighbors", "vpls", "frames", "seeds",
+SCALING_COLUMNS = ["part", "scene", "method", "variant", "rpp", "width", "height", "pixels", "neighbors", "vpls", "frames", "seeds",
                    "device", "ms_frame", "ms_frame_p25", "ms_frame_p75", "ms_frame_seed_sd", "ms_frame_min"] + \
                   ["ms_" + p for p in sweep_plan.PASSES] + ["ms_%s_min" % p for p in sweep_plan.PASSES] + \
                   PAIRED_COLUMNS + ["rpp_traced", "load1", "others_cores", "config"]
@@ -288,7 +288,7 @@ def scaling_rows(runs_and_records):
 def _scaling_rows(runs_and_records):
     rows = []
     for key, cfg, records in _group(runs_and_records):
-        row = {k: cfg[k] for k in ["part", "scene", "method", "rpp", "width", "height", "neighbors", "frames"]}
+        row = {k: cfg[k] for k in ["part", "scene", "method", "variant", "rpp", "width", "height", "neighbors", "frames"]}
         row["pixels"] = cfg["width"] * cfg["height"]
         row["vpls"] = records[0].get("vpls", cfg["vpls"])
         row["seeds"] = len(records)

@@ -318,7 +318,10 @@ def chart_scaling(srows, base, nrows=()):
     nk_series = sweep_targets.neighbors(nrows)
 
     for m in methods:
-        rs = [r for r in srows if r["method"] == m]
+        rs = [r for r in srows if r["method"] == m and r.get("variant") != "tiles"]
+        tiles = [r for r in srows if r["method"] == m and r.get("variant") == "tiles"]
+        if not rs:
+            continue
         base_px = max((r["pixels"] for r in rs), key=lambda p: sum(1 for r in rs if r["pixels"] == p))
         k4 = [r for r in rs if r["neighbors"] == 4]
         vmode = max({r["vpls"] for r in k4}, key=lambda v: sum(1 for r in k4 if r["vpls"] == v)) if k4 else None
@@ -344,6 +347,12 @@ def chart_scaling(srows, base, nrows=()):
         axes[2].plot([r["vpls"] for r in vs], [lo(r, "ms_frame") for r in vs], marker="o", color=COLORS[m], label=m + " frame")
         axes[2].plot([r["vpls"] for r in vs], [lo(r, "ms_initial") for r in vs], marker="s", ls="--", color=COLORS[m],
                      label=m + " initial")
+        # Presampled light tiles (variant tiles): the initial pass plus its presampling pass.
+        ts = sorted([r for r in tiles if r["pixels"] == base_px and r["neighbors"] == 4 and r.get("ms_presample") is not None],
+                    key=lambda r: r["vpls"])
+        if ts:
+            axes[2].plot([r["vpls"] for r in ts], [lo(r, "ms_initial") + lo(r, "ms_presample") for r in ts], marker="^",
+                         ls="-.", color=COLORS[m], label=m + " initial + presampling, light tiles")
     axes[0].set_title("ms over pixels (k = 4)", fontsize=9)
     axes[0].set_xlabel("pixels")
     axes[1].set_title("spatial pass over neighbours k (%s)" % (

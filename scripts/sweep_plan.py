@@ -65,9 +65,14 @@ VARIANTS = {
     "r4": (["--radius", "4"], ["geometric", "pdfsim", "hybrid"]),
     "r8": (["--radius", "8"], ["geometric", "pdfsim", "hybrid"]),
     "r15": (["--radius", "15"], ["geometric", "pdfsim", "hybrid"]),
+    # Presampled light tiles (the sample's --light-tiles; 128 tiles of 1024 VPLs, the defaults of
+    # the method's authors' code, docs/sources.md): the initial pass reads one tile per 8x8 block
+    # instead of the whole light set. The scaling part's light-count series runs it (`tiles`).
+    "tiles": (["--light-tiles", "128"], ["geometric", "pdfsim", "hybrid"]),
 }
 
-PASSES = ["gbuffer", "initial", "temporal", "spatial", "shade"]
+# presample: the light tiles' pass (variant "tiles" only; absent from the other runs' records).
+PASSES = ["gbuffer", "initial", "temporal", "spatial", "shade", "presample"]
 
 
 def group(scenes, methods, vis, variants=("default",), norms=("inv_m",), bcs=("off",), **over):
@@ -81,7 +86,8 @@ def _modes():
         width=64, height=48, frames=4, warmup=1, seeds=[1], trace=16, vpls=4096,
         groups=[group(["contact", "animated"], three, [("reuse", 1.0), ("reuse", 2.0)])],
         scaling=dict(scene="contact", methods=["hybrid"], frames=3, warmup=1, vpls=4096,
-                     sizes=[(32, 24), (64, 48)], neighbor_rounds=2, vpl_counts=[4096], base=(64, 48), paired=2),
+                     sizes=[(32, 24), (64, 48)], neighbor_rounds=2, vpl_counts=[4096], base=(64, 48), paired=2,
+                     tiles=["hybrid"]),
         timing=dict(scene="contact", methods=["geometric", "hybrid"], rpps=[1.0], repeats=2, frames=4, warmup=1,
                     vpls=4096, paired=4))
     quick = dict(
@@ -97,7 +103,7 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=["geometric", "hybrid"], frames=6, warmup=2, vpls=None,
                      sizes=[(48, 27), (96, 54), (192, 108)], neighbor_rounds=18,
-                     vpl_counts=[1000, 100000, None], base=(96, 54), paired=4),
+                     vpl_counts=[1000, 100000, None], base=(96, 54), paired=4, tiles=["hybrid"]),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 2.0], repeats=2, frames=12, warmup=4, vpls=None, paired=10))
     # docs/results.md: about 30-40 minutes of lavapipe on 2 shared cores. 32 frames with 16 of warm-up:
     # the talk's and the previous default's N0 = 20 need about 20 frames to lean on the PDF similarity.
@@ -126,7 +132,8 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=three, frames=8, warmup=2, vpls=None,
                      sizes=[(80, 45), (160, 90), (320, 180)], neighbor_rounds=36, repeats=3,
-                     vpl_counts=[1000, 10000, 100000, 300000, None, 4000000], base=(160, 90), paired=20),
+                     vpl_counts=[1000, 10000, 100000, 300000, None, 4000000], base=(160, 90), paired=20,
+                     tiles=["hybrid"]),
         timing=dict(scene="contact", methods=three, rpps=[1.0, 1.5, 2.0], repeats=4, frames=24, warmup=8, vpls=None,
                     paired=40))
     # The whole cross product the issue names; hours on lavapipe (see --dry-run), minutes on a GPU.
@@ -139,7 +146,8 @@ def _modes():
         ],
         scaling=dict(scene="contact", methods=METHODS, frames=8, warmup=2, vpls=None,
                      sizes=[(320, 180), (640, 360), (1280, 720)], neighbor_rounds=36, repeats=3,
-                     vpl_counts=[1000, 10000, 100000, 300000, None, 4000000], base=(640, 360), paired=20),
+                     vpl_counts=[1000, 10000, 100000, 300000, None, 4000000], base=(640, 360), paired=20,
+                     tiles=["geometric", "pdfsim", "hybrid"]),
         timing=dict(scene="contact", methods=["geometric", "pdfsim", "hybrid"], rpps=RPPS, repeats=5, frames=64,
                     warmup=16, vpls=None, paired=60))
     return dict(tiny=tiny, quick=quick, study=study, full=full)
@@ -188,7 +196,9 @@ def _scaling_runs(spec, methods):
     method share a minute of the machine, but two methods' runs do not, so a method's cost per pixel
     is read against geometric's at each size from the pairs, not from the two runs' levels.
     The light counts go past the CPU caches (24 bytes of light data per VPL: the VPL and its alias
-    bin, scene_layout.h; 300k = 7 MB, 4M = 96 MB), so the series shows where the growth stops."""
+    bin, scene_layout.h; 300k = 7 MB, 4M = 96 MB), so the series shows where the growth stops.
+    The methods in `tiles` run the light-count series a second time with presampled light tiles
+    (variant "tiles": 128 x 1024 entries of 20 bytes, 2.6 MB, whatever the light count)."""
     s = spec["scaling"]
     base_w, base_h = s["base"]
     points = [(w, h, s["vpls"]) for w, h in s["sizes"]]
@@ -212,6 +222,12 @@ def _scaling_runs(spec, methods):
                 if s.get("paired") and (w, h) in s["sizes"] and v == s["vpls"]:
                     run["paired"] = s["paired"]
                 out.append(run)
+                # The light-count series again with presampled light tiles, each point right after
+                # its run without them (the same minute of the machine).
+                if method in s.get("tiles", []) and (w, h) == (base_w, base_h) and (v in s["vpl_counts"] or v == s["vpls"]):
+                    out.append(dict(run, variant="tiles"))
+                    out[-1].pop("neighbor_scaling", None)
+                    out[-1].pop("paired", None)
     return out
 
 

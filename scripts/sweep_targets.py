@@ -206,8 +206,13 @@ def scaling(srows):
     per size, the spatial pass against geometric's timed in one submission (rows that have it)."""
     out = []
     base = {}
+    # Rows of the "tiles" variant (presampled light tiles) form their own light-count series;
+    # every other series is the default's (older CSVs have no variant column: default).
+    def is_tiles(r):
+        return r.get("variant") == "tiles"
     for m in sorted({r["method"] for r in srows}):
-        rs = _pick(srows, method=m)
+        rs_all = _pick(srows, method=m)
+        rs = [r for r in rs_all if not is_tiles(r)]
         if not rs:
             continue
         # The size series: k = 4 and the most common light count, over pixels.
@@ -225,9 +230,14 @@ def scaling(srows):
         # method adds per pixel to geometric's cost, free of the minute each separate run ran in.
         paired = [(r["pixels"], r.get("spatial_ratio_paired"), r.get("spatial_ratio_paired_lo"),
                    r.get("spatial_ratio_paired_hi")) for r in sizes if r.get("spatial_ratio_paired") is not None]
+        # With light tiles: (lights, frame, initial, presample) at the same size and k.
+        tr = sorted([r for r in rs_all if is_tiles(r) and r["pixels"] == base_px and r["neighbors"] == 4],
+                    key=lambda r: r["vpls"])
         out.append(dict(method=m, per_px=per_px, paired=paired,
                         k=[(r["neighbors"], _min_or_median(r, "ms_spatial")) for r in kr], fit=fit,
-                        vpls=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial")) for r in vr]))
+                        vpls=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial")) for r in vr],
+                        tiles=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial"),
+                                _min_or_median(r, "ms_presample")) for r in tr]))
         base[m] = base_px
     return out
 
@@ -379,6 +389,14 @@ def markdown(rows, srows, trows=(), nrows=()):
             L.append("- %s, frame ms over %s lights: %s (initial pass: %s); %d -> %d lights: x%.3f" % (
                 s["method"], ", ".join("%d" % v for v, _, _ in s["vpls"]), ", ".join("%.2f" % f for _, f, _ in s["vpls"]),
                 ", ".join("%.2f" % i for _, _, i in s["vpls"]), lo[0], hi[0], hi[1] / lo[1]))
+        if len(s["tiles"]) > 1 and all(t[2] is not None and t[3] is not None for t in s["tiles"]):
+            lo, hi = s["tiles"][0], s["tiles"][-1]
+            L.append("- %s with presampled light tiles (variant tiles), frame ms over %s lights: %s (initial pass: %s; "
+                     "presampling: %s; the two: %s); %d -> %d lights: frame x%.3f, initial + presampling x%.3f" % (
+                         s["method"], ", ".join("%d" % t[0] for t in s["tiles"]), ", ".join("%.2f" % t[1] for t in s["tiles"]),
+                         ", ".join("%.2f" % t[2] for t in s["tiles"]), ", ".join("%.2f" % t[3] for t in s["tiles"]),
+                         ", ".join("%.2f" % (t[2] + t[3]) for t in s["tiles"]), lo[0], hi[0], hi[1] / lo[1],
+                         (hi[2] + hi[3]) / (lo[2] + lo[3])))
     ns = neighbors(nrows)
     if ns:
         L += ["", "Neighbours, timed interleaved (the sample's --neighbor-scaling-timing: every k = 0..8 in each round",

@@ -316,7 +316,7 @@ class TargetsTest(unittest.TestCase):
             for r in plan.plan(mode):
                 a = plan.sample_args(r, "/c")
                 want = r["part"] == "timing" or (r["part"] == "scaling" and (r["width"], r["height"]) in s["sizes"]
-                                                 and r["vpls"] == s["vpls"])
+                                                 and r["vpls"] == s["vpls"] and r["variant"] == "default")
                 self.assertEqual("--paired-spatial-timing" in a, want, (mode, r))
                 sized += r["part"] == "scaling" and want
             self.assertEqual(sized, len(s["sizes"]) * len(s["methods"]) * s.get("repeats", 1), mode)
@@ -340,6 +340,36 @@ class TargetsTest(unittest.TestCase):
         for r in srows:
             r["spatial_ratio_paired"] = None
         self.assertNotIn("(paired) over", targets.markdown([], srows, [], []))
+
+    def test_light_tiles_series(self):
+        # The study's light-count series runs again with light tiles for the hybrid only, each
+        # point right after its run without them, with --light-tiles 128 and no timing extras.
+        spec = plan.MODES["study"]["scaling"]
+        runs = [r for r in plan.plan("study") if r["part"] == "scaling"]
+        tiles = [r for r in runs if r["variant"] == "tiles"]
+        self.assertEqual(len(tiles), 6 * 3)  # 1000, 10k, 100k, 300k, the scene's 1M, 4M; 3 repeats
+        self.assertEqual({r["method"] for r in tiles}, {"hybrid"})
+        self.assertEqual({(r["width"], r["height"]) for r in tiles}, {spec["base"]})
+        for r in tiles:
+            i = runs.index(r)
+            self.assertEqual(dict(runs[i - 1], variant="tiles"), dict(r, **{k: runs[i - 1][k] for k in ("paired", "neighbor_scaling") if k in runs[i - 1]}))
+            a = plan.sample_args(r, "/c")
+            self.assertEqual(a[a.index("--light-tiles") + 1], "128")
+            self.assertNotIn("--paired-spatial-timing", a)
+            self.assertNotIn("--neighbor-scaling-timing", a)
+        self.assertFalse(any("--light-tiles" in plan.sample_args(r, "/c") for r in runs if r["variant"] != "tiles"))
+        # The targets keep the two series apart and add initial + presampling.
+        srows = [dict(method="hybrid", variant=v, pixels=100, neighbors=4, vpls=n, ms_spatial=1.0, ms_frame=f,
+                      ms_initial=i, ms_presample=p)
+                 for v, n, f, i, p in (("default", 1000, 10.0, 2.0, None), ("default", 10 ** 6, 14.0, 6.0, None),
+                                       ("tiles", 1000, 11.0, 2.5, 0.5), ("tiles", 10 ** 6, 12.0, 2.5, 1.5))]
+        s = targets.scaling(srows)[0]
+        self.assertEqual([v for v, _, _ in s["vpls"]], [1000, 10 ** 6])
+        self.assertEqual(s["tiles"], [(1000, 11.0, 2.5, 0.5), (10 ** 6, 12.0, 2.5, 1.5)])
+        text = targets.markdown([], srows, [], [])
+        self.assertIn("1000 -> 1000000 lights: x1.400", text)
+        self.assertIn("(initial pass: 2.50, 2.50; presampling: 0.50, 1.50; the two: 3.00, 4.00); "
+                      "1000 -> 1000000 lights: frame x1.091, initial + presampling x1.333", text)
 
     def test_frame_time_verdict_reads_the_paired_ratio(self):
         rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
@@ -385,7 +415,8 @@ class TargetsTest(unittest.TestCase):
         self.assertEqual({r["seed"] for r in runs if r.get("neighbor_scaling")}, {1})
         # The scene's own light count (None) is the base point: no second run of it under its
         # number (contact: 1M VPLs), which the rows would pool into twice the runs of any other point.
-        base = [r for r in runs if (r["width"], r["height"]) == spec["base"] and r["method"] == "hybrid" and r["seed"] == 1]
+        base = [r for r in runs if (r["width"], r["height"]) == spec["base"] and r["method"] == "hybrid" and r["seed"] == 1
+                and r["variant"] == "default"]
         self.assertEqual(sorted(str(r["vpls"]) for r in base), ["1000", "10000", "100000", "300000", "4000000", "None"])
 
     def test_scaling_rows_pool_the_neighbour_timed_run(self):
