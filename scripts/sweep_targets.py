@@ -237,7 +237,11 @@ def scaling(srows):
                         k=[(r["neighbors"], _min_or_median(r, "ms_spatial")) for r in kr], fit=fit,
                         vpls=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial")) for r in vr],
                         tiles=[(r["vpls"], _min_or_median(r, "ms_frame"), _min_or_median(r, "ms_initial"),
-                                _min_or_median(r, "ms_presample")) for r in tr]))
+                                _min_or_median(r, "ms_presample")) for r in tr],
+                        # Medians over every frame of the repeats: a second reading of the same runs
+                        # for the tiles' comparison, less moved by one lucky frame.
+                        median_initial=[(r["vpls"], r.get("ms_initial")) for r in vr],
+                        tiles_median=[(r["vpls"], r.get("ms_initial"), r.get("ms_presample")) for r in tr]))
         base[m] = base_px
     return out
 
@@ -397,6 +401,15 @@ def markdown(rows, srows, trows=(), nrows=()):
                          ", ".join("%.2f" % t[2] for t in s["tiles"]), ", ".join("%.2f" % t[3] for t in s["tiles"]),
                          ", ".join("%.2f" % (t[2] + t[3]) for t in s["tiles"]), lo[0], hi[0], hi[1] / lo[1],
                          (hi[2] + hi[3]) / (lo[2] + lo[3])))
+            med = [t for t in s["tiles_median"] if t[1] is not None and t[2] is not None]
+            base_med = [v for v in s["median_initial"] if v[1] is not None]
+            if len(med) > 1 and len(base_med) > 1:
+                L.append("- %s, medians over all frames: initial pass without tiles %s; with tiles %s, presampling %s, "
+                         "the two %s; %d -> %d lights: x%.3f without, x%.3f with (initial + presampling)" % (
+                             s["method"], ", ".join("%.2f" % v for _, v in base_med), ", ".join("%.2f" % t[1] for t in med),
+                             ", ".join("%.2f" % t[2] for t in med), ", ".join("%.2f" % (t[1] + t[2]) for t in med),
+                             med[0][0], med[-1][0], base_med[-1][1] / base_med[0][1],
+                             (med[-1][1] + med[-1][2]) / (med[0][1] + med[0][2])))
     ns = neighbors(nrows)
     if ns:
         L += ["", "Neighbours, timed interleaved (the sample's --neighbor-scaling-timing: every k = 0..8 in each round",

@@ -370,6 +370,9 @@ class TargetsTest(unittest.TestCase):
         self.assertIn("1000 -> 1000000 lights: x1.400", text)
         self.assertIn("(initial pass: 2.50, 2.50; presampling: 0.50, 1.50; the two: 3.00, 4.00); "
                       "1000 -> 1000000 lights: frame x1.091, initial + presampling x1.333", text)
+        # Without ms_*_min the medians are the same values: initial 2 -> 6 (x3), tiles 3 -> 4.
+        self.assertIn("medians over all frames: initial pass without tiles 2.00, 6.00; with tiles 2.50, 2.50, "
+                      "presampling 0.50, 1.50, the two 3.00, 4.00; 1000 -> 1000000 lights: x3.000 without, x1.333 with", text)
 
     def test_frame_time_verdict_reads_the_paired_ratio(self):
         rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
