@@ -11,6 +11,7 @@
 //  - pairwise MIS with the SDK's visibility-aware bias correction and visibility reuse is
 //    unbiased: over the shadow pixels and over the whole image the mean of several seeds lies
 //    within 4 standard errors of the reference.
+//  - presampled light tiles (--light-tiles) keep that configuration unbiased.
 // Shadow pixels: reference luminance above 0 and below half the mean over lit pixels.
 #include "sample_vulkan_support.hpp"
 

@@ -1,6 +1,6 @@
 // test_determinism.cpp - the same seed gives bit-identical images on two runs (another seed does
-// not); the HLSL build gives the GLSL build's image within a stated tolerance; the rays per pixel
-// printed match the --rpp asked.
+// not); the HLSL build gives the GLSL build's image within a stated tolerance, with and without
+// presampled light tiles; the rays per pixel printed match the --rpp asked.
 #include "sample_vulkan_support.hpp"
 
 #include <catch2/catch.hpp>
