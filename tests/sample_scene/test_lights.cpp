@@ -282,7 +282,7 @@ TEST_CASE("Alias table: exact pmf and a chi-square test of sampling through scen
 TEST_CASE("Light tiles: a candidate drawn through presampled tiles follows the VPL pmf (chi-square)", "[lights]")
 {
     // The composition the sample runs (passes.h): the presampling pass fills T tiles of S entries
-    // with alias-table draws (scene_alias_bin, scene_alias_choose, scene_light_tile_entry); the
+    // with alias-table draws (scene_alias_bin, scene_alias_choose, then the VPL copied); the
     // initial pass picks a tile (scene_light_tile_pick) and an entry (scene_light_tile_slot) with
     // numbers of its own. One candidate per fill, so the draws are independent and the test
     // checks the marginal distribution the RIS weight target / pmf assumes.
@@ -306,7 +306,7 @@ TEST_CASE("Light tiles: a candidate drawn through presampled tiles follows the V
         {
             const uint32_t bin = scene_alias_bin(rng.uniformf(), uint32_t(n));
             const uint32_t id = scene_alias_choose(table[bin], bin, rng.uniformf());
-            buffer[k] = scene_light_tile_entry(id, vpls[id]);
+            buffer[k] = SceneLightTileEntry{vpls[id], id};  // what the presampling pass writes
         }
         const uint32_t tile = scene_light_tile_pick(rng.uniformf(), tiles);
         const uint32_t slot = scene_light_tile_slot(tile, rng.uniformf(), size);
@@ -316,7 +316,7 @@ TEST_CASE("Light tiles: a candidate drawn through presampled tiles follows the V
         const SceneLightTileEntry e = buffer[slot];
         REQUIRE(e.id < n);
         // The entry carries its VPL: what the initial pass uses instead of reading g_vpls.
-        const SceneVpl v = scene_light_tile_vpl(e);
+        const SceneVpl v = e.vpl;
         REQUIRE(v.s == vpls[e.id].s);
         REQUIRE(v.t == vpls[e.id].t);
         REQUIRE(v.light == vpls[e.id].light);

@@ -30,8 +30,8 @@ static_assert(offsetof(SceneRectLight, prev_corner) == 48 && offsetof(SceneRectL
                   offsetof(SceneRectLight, vpls) == 112, "SceneRectLight layout");
 static_assert(sizeof(SceneVpl) == 16 && offsetof(SceneVpl, light) == 8 && offsetof(SceneVpl, pmf) == 12, "SceneVpl layout");
 static_assert(sizeof(SceneAliasEntry) == 8 && offsetof(SceneAliasEntry, alias) == 4, "SceneAliasEntry layout");
-static_assert(sizeof(SceneLightTileEntry) == 20 && offsetof(SceneLightTileEntry, light) == 12 && offsetof(SceneLightTileEntry, pmf) == 16,
-              "SceneLightTileEntry layout (std430 and HLSL structured buffers: 5 scalars, stride 20)");
+static_assert(sizeof(SceneLightTileEntry) == 20 && offsetof(SceneLightTileEntry, id) == 16,
+              "SceneLightTileEntry layout (std430 and HLSL structured buffers: a SceneVpl and a uint, stride 20)");
 }  // namespace vgb
 
 #endif  // VGB_SCENE_GPU_HPP

@@ -232,9 +232,10 @@ void vgb_pass_presample(pdfsim_uint2 at)
     PdfsimRng rng = pdfsim_rng_init(at, g_frame[0].params.frame_index, PDFSIM_RNG_STREAM_USER + VGB_LIGHT_TILE_STREAM);
     pdfsim_float u0 = pdfsim_rng_next(rng);
     pdfsim_float u1 = pdfsim_rng_next(rng);
-    pdfsim_uint bin = scene_alias_bin(u0, count);
-    pdfsim_uint id = min(scene_alias_choose(g_alias[bin], bin, u1), count - 1u);
-    g_light_tiles[at.y * size + at.x] = scene_light_tile_entry(id, g_vpls[id]);
+    SceneLightTileEntry e;
+    e.id = min(vgb_alias_draw(u0, u1), count - 1u);
+    e.vpl = g_vpls[e.id];
+    g_light_tiles[at.y * size + at.x] = e;
 }
 
 #endif  // VGB_PASSES_H

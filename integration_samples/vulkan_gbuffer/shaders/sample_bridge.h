@@ -147,35 +147,37 @@ pdfsim_bool vgb_load_vpl(pdfsim_uint light_id, PDFSIM_OUT(SceneVpl) vpl, PDFSIM_
     return light_id < g_frame[0].sizes.z && vpl.light < g_frame[0].sizes.w;
 }
 
+// The alias table's draw (scene_lights.h) for u0, u1 in [0, 1): a VPL index; VPLs must exist.
+// Shared by the direct draws below and the presampling pass (passes.h).
+pdfsim_uint vgb_alias_draw(pdfsim_float u0, pdfsim_float u1)
+{
+    pdfsim_uint bin = scene_alias_bin(u0, g_frame[0].sizes.z);
+    return scene_alias_choose(g_alias[bin], bin, u1);
+}
+
 pdfsim_bool pdfsim_bridge_sample_light(PdfsimBridgeSurface surface, pdfsim_float3 u, PDFSIM_OUT(pdfsim_uint) light_id,
                                        PDFSIM_OUT(pdfsim_float2) light_uv, PDFSIM_OUT(pdfsim_float) source_pdf)
 {
     light_id = PDFSIM_INVALID_LIGHT;
     light_uv = pdfsim_float2(0.0f, 0.0f);
     source_pdf = 0.0f;
-    pdfsim_uint count = g_frame[0].sizes.z;
-    if (count == 0u) return false;
+    if (g_frame[0].sizes.z == 0u) return false;
+    pdfsim_uint id;
     pdfsim_uint tile_size = g_frame[0].options.z;
     if (g_vgb_light_tile != VGB_NO_LIGHT_TILE && tile_size > 0u)
     {
-        // A presampled draw: the entry already holds an alias-table draw and its VPL (scene_lights.h).
+        // A presampled draw: the entry already holds an alias-table draw and its VPL (scene_lights.h),
+        // kept for the target and the shadow ray that follow (vgb_load_vpl).
         SceneLightTileEntry e = g_light_tiles[scene_light_tile_slot(g_vgb_light_tile, u.x, tile_size)];
-        if (!(e.id < count)) return false;
+        id = e.id;
         g_vgb_cached_vpl_id = e.id;
-        g_vgb_cached_vpl = scene_light_tile_vpl(e);
-        SceneVpl tv;
-        SceneRectLight tl;
-        if (!vgb_load_vpl(e.id, tv, tl)) return false;
-        light_id = e.id;
-        light_uv = pdfsim_float2(tv.s, tv.t);
-        source_pdf = tv.pmf;
-        return true;
+        g_vgb_cached_vpl = e.vpl;
     }
-    pdfsim_uint bin = scene_alias_bin(u.x, count);
-    pdfsim_uint id = scene_alias_choose(g_alias[bin], bin, u.y);
+    else
+        id = vgb_alias_draw(u.x, u.y);
     SceneVpl vpl;
     SceneRectLight light;
-    if (!vgb_load_vpl(id, vpl, light)) return false;
+    if (!vgb_load_vpl(id, vpl, light)) return false;  // also an out-of-range id from a buffer
     light_id = id;
     light_uv = pdfsim_float2(vpl.s, vpl.t);
     source_pdf = vpl.pmf;

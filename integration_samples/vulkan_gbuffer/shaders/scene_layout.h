@@ -107,11 +107,8 @@ struct SceneAliasEntry
 // entries instead of two random addresses (alias bin, VPL) per candidate.
 struct SceneLightTileEntry
 {
-    pdfsim_uint id;     // the VPL index (light_id)
-    pdfsim_float s;     // SceneVpl::s
-    pdfsim_float t;     // SceneVpl::t
-    pdfsim_uint light;  // SceneVpl::light
-    pdfsim_float pmf;   // SceneVpl::pmf: the probability of this draw (the candidate's source pmf)
+    SceneVpl vpl;     // a copy of g_vpls[id]; vpl.pmf is the probability of this draw (the candidate's source pmf)
+    pdfsim_uint id;   // the VPL index (light_id)
 };
 
 #endif  // SCENE_LAYOUT_H

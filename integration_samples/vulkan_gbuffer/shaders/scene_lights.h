@@ -129,29 +129,6 @@ PDFSIM_FUNC pdfsim_float scene_vpl_target(SceneRectLight light, SceneVpl vpl, pd
 // presampling pass) instead of two random reads per candidate, and its own reads stay inside
 // one tile of 20 S bytes.
 
-// A tile entry for VPL `id` (its data copied, so the initial pass need not read g_vpls).
-PDFSIM_FUNC SceneLightTileEntry scene_light_tile_entry(pdfsim_uint id, SceneVpl vpl)
-{
-    SceneLightTileEntry e;
-    e.id = id;
-    e.s = vpl.s;
-    e.t = vpl.t;
-    e.light = vpl.light;
-    e.pmf = vpl.pmf;
-    return e;
-}
-
-// The VPL an entry holds.
-PDFSIM_FUNC SceneVpl scene_light_tile_vpl(SceneLightTileEntry e)
-{
-    SceneVpl v;
-    v.s = e.s;
-    v.t = e.t;
-    v.light = e.light;
-    v.pmf = e.pmf;
-    return v;
-}
-
 // The tile (0 .. tile_count - 1) that u in [0, 1) picks; 0 when tile_count is 0.
 PDFSIM_FUNC pdfsim_uint scene_light_tile_pick(pdfsim_float u, pdfsim_uint tile_count)
 {
