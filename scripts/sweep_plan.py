@@ -57,6 +57,13 @@ VARIANTS = {
     "rise0": (["--history-rise-ratio", "0"], ["geometric", "pdfsim", "hybrid"]),
     "rise1.5": (["--history-rise-ratio", "1.5"], ["hybrid"]),
     "rise3": (["--history-rise-ratio", "3"], ["hybrid"]),
+    # The dark-history test (default on under the lobe heuristics: PDFSIM_VISIBILITY_REUSE_DARK_HISTORY,
+    # docs/math.md s.7): "dh-off" is the merge without it (the talk's, and this study before it),
+    # "dh-all" runs it under the geometric test too; "r2-" the same at the talk's radius share.
+    "dh-off": (["--dark-history-test", "off"], ["pdfsim", "hybrid"]),
+    "dh-all": (["--dark-history-test", "all"], ["geometric"]),
+    "r2-dh-off": (["--radius", "2", "--dark-history-test", "off"], ["pdfsim", "hybrid"]),
+    "r2-dh-all": (["--radius", "2", "--dark-history-test", "all"], ["geometric"]),
     # The spatial radius (default 30 px, the value for 1080p: params.h). At the study's 128x72 it
     # spans a quarter of the image width, 15 times its share of a 1920-pixel-wide image (30 px
     # there is 2 px here), so each method is also run nearer that share. A setting every method
@@ -114,19 +121,21 @@ def _modes():
             group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], norms=NORMALIZATIONS, bcs=BIAS_CORRECTIONS,
                   seeds=[1]),
             group(["contact"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)],
-                  variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "rise0", "rise1.5", "rise3"]),
+                  variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "rise0", "rise1.5", "rise3",
+                            "dh-off", "dh-all"]),
             group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2", "r4", "r8", "r15"]),
             group(["animated"], three, [("reuse", 1.0)], variants=["r2", "r4"]),
             group(["glossy"], three, [("reuse", 1.0)], variants=["r2", "r4"], seeds=[1]),
             group(["animated"], METHODS, [("reuse", 1.0)]),
             group(["animated"], ["geometric", "hybrid"], [("adaptive", 1.0)]),
-            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0", "rise0", "rise1.5", "rise3"]),
+            group(["animated"], ["geometric", "pdfsim", "hybrid"], [("reuse", 1.0)], variants=["no-lambda", "talk", "before", "h20", "vc0", "rise0", "rise1.5", "rise3", "dh-off", "dh-all"]),
             group(["glossy"], METHODS, [("reuse", 1.0)], seeds=[1]),
-            group(["glossy"], ["hybrid"], [("reuse", 1.0)], seeds=[1], variants=["vc0", "rise0", "rise1.5", "rise3"]),
+            group(["glossy"], ["geometric", "hybrid"], [("reuse", 1.0)], seeds=[1],
+                  variants=["vc0", "rise0", "rise1.5", "rise3", "dh-off", "dh-all"]),
             # The detailed scene (docs/scenes.md): the contact targets at the default radius and at
             # 2 px, the talk's share of the image at 128 wide, with every normalization there.
             group(["detail"], METHODS, [("reuse", 1.0), ("reuse", 2.0)]),
-            group(["detail"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2"]),
+            group(["detail"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2", "r2-dh-off", "r2-dh-all"]),
             group(["detail"], three, [("reuse", 1.0)], variants=["default", "r2"], norms=NORMALIZATIONS,
                   bcs=BIAS_CORRECTIONS, seeds=[1]),
         ],

@@ -82,11 +82,14 @@ def _interval(t):
 # (radius_table), and they stay out of the best-mode targets, which compare with geometric's
 # default radius.
 RADIUS_VARIANTS = {"r2": 2, "r4": 4, "r8": 8, "r15": 15}
+# Variants at another radius that also change a mode (the dark-history test off or everywhere):
+# kept out of the default radius's modes as well.
+RADIUS_MODE_VARIANTS = {"r2-dh-off": 2, "r2-dh-all": 2}
 DEFAULT_RADIUS = 30
 
 
 def _modes(rows):
-    return [r for r in rows if r.get("variant") not in RADIUS_VARIANTS]
+    return [r for r in rows if r.get("variant") not in RADIUS_VARIANTS and r.get("variant") not in RADIUS_MODE_VARIANTS]
 
 
 def radius_table(rows, scene="contact"):

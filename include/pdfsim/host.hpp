@@ -42,7 +42,8 @@ inline std::string validate_params(const PdfsimParams& p)
     if (p.large_sharpness_approx > 1u) return "large_sharpness_approx must be 0 or 1";
     if (!finite(p.hybrid_count_scale) || p.hybrid_count_scale < 0.0f) return "hybrid_count_scale must be finite and >= 0 (frames)";
     if (!finite(p.moving_light_lambda) || p.moving_light_lambda < 0.0f) return "moving_light_lambda must be finite and >= 0 (0 turns it off)";
-    if (p.visibility_reuse > 1u) return "visibility_reuse must be 0 or 1";
+    if (p.visibility_reuse > PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL)
+        return "visibility_reuse must be 0 (off), 1 (on), 2 (dark-history test, lobe heuristics) or 3 (dark-history test, every heuristic)";
     if (!finite(p.vmf_alpha)) return "vmf_alpha must be finite (<= 0 turns smoothing off)";
     if (!finite(p.estimator_cap) || p.estimator_cap < 1.0f || p.estimator_cap > PDFSIM_LOBE_MAX_COUNT - 1.0f)
         return "estimator_cap must be in [1, 30.75] frames (the packed lobe state holds counts up to 31.75)";

@@ -39,7 +39,7 @@ struct Options
     double beta = -1.0, alpha = -1.0, hybrid_scale = -1.0, radius = -1.0, history_cap = -1.0,
            history_rise = -1.0;
     int estimator = -1;        // PDFSIM_ESTIMATOR_SAMPLE_*
-    int visibility_reuse = 1;  // 0: off
+    int visibility_reuse = -1;  // PDFSIM_VISIBILITY_REUSE_*; -1: the SDK default (DARK_HISTORY)
     pdfsim::pdfsim_uint bias_correction = pdfsim::PDFSIM_BIAS_CORRECTION_OFF;
     bool sweep = false;
     bool bias_table = false;
@@ -72,6 +72,9 @@ void print_usage(std::FILE* f)
                  "  --radius X          spatial radius in pixels (default size / 8)\n"
                  "  --estimator S       shared or independent (SDK default shared)\n"
                  "  --no-visibility-reuse  do not shadow-test the initial sample\n"
+                 "  --dark-history-test D  off, lobes or all: with visibility reuse, shadow-test the history's sample\n"
+                 "                      where the lobe has seen no light and this frame's sample was occluded, under\n"
+                 "                      the lobe heuristics or every heuristic (SDK default lobes)\n"
                  "  --bias-correction C off or ray_traced (default off): ray_traced puts the conservative\n"
                  "                      visibility into the MIS weights (unbiased pairwise MIS with visibility reuse)\n"
                  "  --previous-lobes    the spatial pass compares last frame's lobes (with --estimator independent\n"
@@ -180,7 +183,17 @@ Options parse(int argc, char** argv)
             else if (v == "independent") o.estimator = int(pdfsim::PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT);
             else bad_argument("--estimator expects shared or independent, got '" + v + "'");
         }
-        else if (a == "--no-visibility-reuse") o.visibility_reuse = 0;
+        else if (a == "--no-visibility-reuse") o.visibility_reuse = int(pdfsim::PDFSIM_VISIBILITY_REUSE_OFF);
+        else if (a == "--dark-history-test")
+        {
+            std::string v = value();
+            int mode = -1;
+            if (v == "off") mode = int(pdfsim::PDFSIM_VISIBILITY_REUSE_ON);
+            else if (v == "lobes") mode = int(pdfsim::PDFSIM_VISIBILITY_REUSE_DARK_HISTORY);
+            else if (v == "all") mode = int(pdfsim::PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL);
+            else bad_argument("--dark-history-test expects off, lobes or all, got '" + v + "'");
+            if (o.visibility_reuse != int(pdfsim::PDFSIM_VISIBILITY_REUSE_OFF)) o.visibility_reuse = mode;
+        }
         else if (a == "--sweep") o.sweep = true;
         else if (a == "--bias-table") o.bias_table = true;
         else if (a == "--previous-lobes") o.previous_lobes = true;
@@ -312,6 +325,8 @@ int run_bias_table(const Options& opt, const Scene& scene, const GBuffer& gbuffe
                    const pdfsim::PdfsimParams& base)
 {
     std::vector<pdfsim::pdfsim_uint> heuristics = opt.heuristics;
+    const pdfsim::pdfsim_uint base_reuse =
+        base.visibility_reuse != pdfsim::PDFSIM_VISIBILITY_REUSE_OFF ? base.visibility_reuse : pdfsim::pdfsim_params_default().visibility_reuse;
     if (!opt.heuristics_given)
     {
         heuristics.clear();
@@ -344,7 +359,8 @@ int run_bias_table(const Options& opt, const Scene& scene, const GBuffer& gbuffe
                     cfg.params = base;
                     cfg.params.heuristic = h;
                     cfg.params.normalization = norm;
-                    cfg.params.visibility_reuse = pdfsim::pdfsim_uint(vis);
+                    // On: the run's mode (the SDK default unless --dark-history-test names another).
+                    cfg.params.visibility_reuse = vis != 0 ? base_reuse : pdfsim::PDFSIM_VISIBILITY_REUSE_OFF;
                     cfg.params.bias_correction = corr;
                     cfg.frames = opt.frames;
                     cfg.stats_from_frame = opt.frames / 2;
@@ -402,7 +418,7 @@ int main(int argc, char** argv)
 
     pdfsim::PdfsimParams base = scene_default_params(opt.size);
     base.normalization = opt.normalization;
-    base.visibility_reuse = pdfsim::pdfsim_uint(opt.visibility_reuse);
+    if (opt.visibility_reuse >= 0) base.visibility_reuse = pdfsim::pdfsim_uint(opt.visibility_reuse);
     base.bias_correction = opt.bias_correction;
     if (opt.beta >= 0.0) base.vmf_beta = float(opt.beta);
     if (opt.alpha >= 0.0) base.vmf_alpha = float(opt.alpha);
@@ -424,7 +440,11 @@ int main(int argc, char** argv)
     }
 
     std::printf("pdfsim_cpu_frame: %dx%d pixels, %u frames x %u seeds, normalization %s, visibility reuse %s, bias correction %s\n",
-                opt.size, opt.size, opt.frames, opt.seeds, normalization_name(base.normalization), base.visibility_reuse ? "on" : "off",
+                opt.size, opt.size, opt.frames, opt.seeds, normalization_name(base.normalization),
+                base.visibility_reuse == pdfsim::PDFSIM_VISIBILITY_REUSE_OFF ? "off"
+                : base.visibility_reuse == pdfsim::PDFSIM_VISIBILITY_REUSE_ON ? "on (no dark-history test)"
+                : base.visibility_reuse == pdfsim::PDFSIM_VISIBILITY_REUSE_DARK_HISTORY ? "on (dark-history test, lobe heuristics)"
+                                                                                        : "on (dark-history test, every heuristic)",
                 base.bias_correction == pdfsim::PDFSIM_BIAS_CORRECTION_RAY_TRACED ? "ray_traced" : "off");
     std::printf("params: candidates %u, spatial %u x radius %.1f px, alpha %g, beta %g, hybrid N0 %g (count %s), "
                 "estimator %s, history cap %g, history rise ratio %g\n",

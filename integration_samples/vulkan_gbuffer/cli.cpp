@@ -54,6 +54,9 @@ const char* usage_text() {
            "  --moving-light-lambda F  moving-light count reduction, 0..1e9 (0: off); default 1000\n"
            "  --visibility-change-factor F  lobe history scale where a lit lobe's own sample and the history\n"
            "                        sample are occluded now, 0..1 (1: off, no extra ray); default 1\n"
+           "  --dark-history-test D off|lobes|all: with visibility reuse, shadow-test the history's sample where\n"
+           "                        the lobe has seen no light and this frame's own sample was occluded (one\n"
+           "                        ray there), under the lobe heuristics or every heuristic; default lobes\n"
            "  --history-rise-ratio F  r: where this frame's visible sample is r times brighter than the\n"
            "                        history, the history keeps at most r x the current M (with visibility\n"
            "                        reuse, inv_m and no bias correction only); 0 (off) or 1..1e6; default 2\n"
@@ -158,6 +161,7 @@ Options parse_command_line(int argc, char** argv) {
         else if (a == "--n0") o.n0 = parse_positive(a, value(), 1.0e6f);
         else if (a == "--moving-light-lambda") o.moving_light_lambda = parse_float(a, value(), 0.0f, 1.0e9f);
         else if (a == "--visibility-change-factor") o.visibility_change_factor = parse_float(a, value(), 0.0f, 1.0f);
+        else if (a == "--dark-history-test") o.dark_history_test = one_of(a, value(), {"off", "lobes", "all"});
         else if (a == "--history-rise-ratio") {
             const char* s = value();
             const float r = parse_float(a, s, 0.0f, 1.0e6f);

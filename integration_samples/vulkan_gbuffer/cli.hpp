@@ -53,6 +53,7 @@ struct Options {
     std::optional<float> moving_light_lambda;     // >= 0 (0: the count reduction off) -> moving_light_lambda
     std::optional<float> visibility_change_factor;  // 0 .. 1 (1: off) -> visibility_change_factor
     std::optional<float> history_rise_ratio;        // 0 (off) or 1 .. 1e6 -> history_rise_ratio
+    std::optional<std::string> dark_history_test;   // off|lobes|all -> visibility_reuse ON, DARK_HISTORY, DARK_HISTORY_ALL
     std::string spatial_lobes = "current";       // current|previous -> FrameContext::set_spatial_lobes
     std::optional<float> estimator_cap;           // 1 .. 30.75 frames -> estimator_cap
     std::optional<float> history_cap;             // > 0, in units of the current M -> history_cap

@@ -146,8 +146,12 @@ int run(const Options& o) {
     params.initial_candidates = o.candidates;
     params.spatial_samples = o.neighbors;
     params.spatial_radius = o.radius;
-    // --no-visibility-reuse puts visibility into every target (sample_bridge.h) instead.
-    params.visibility_reuse = o.visibility_reuse ? 1u : 0u;
+    // --no-visibility-reuse puts visibility into every target (sample_bridge.h) instead; with reuse
+    // the default keeps pdfsim_params_default()'s mode (the dark-history test under the lobe heuristics).
+    if (!o.visibility_reuse) params.visibility_reuse = PDFSIM_VISIBILITY_REUSE_OFF;
+    else if (o.dark_history_test == std::string("off")) params.visibility_reuse = PDFSIM_VISIBILITY_REUSE_ON;
+    else if (o.dark_history_test == std::string("all")) params.visibility_reuse = PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL;
+    else if (o.dark_history_test) params.visibility_reuse = PDFSIM_VISIBILITY_REUSE_DARK_HISTORY;
     // Variant knobs (cli.hpp): only the ones given change the defaults.
     if (o.hybrid_count) params.hybrid_count = *o.hybrid_count == "reservoir" ? PDFSIM_HYBRID_COUNT_RESERVOIR : PDFSIM_HYBRID_COUNT_LOBE;
     if (o.n0) params.hybrid_count_scale = *o.n0;
@@ -469,6 +473,8 @@ int run(const Options& o) {
     rec["normalization"] = o.normalization;
     rec["bias_correction"] = o.bias_correction.empty() ? "off" : o.bias_correction;
     rec["visibility_reuse"] = o.visibility_reuse;
+    // Whether the temporal pass ran the dark-history test here (params.h PDFSIM_VISIBILITY_REUSE_*).
+    rec["dark_history_test"] = pdfsim_dark_history_test_active(params);
     rec["adaptive"] = o.adaptive;
     rec["writeback"] = o.writeback;
     rec["rpp_asked"] = o.rpp;

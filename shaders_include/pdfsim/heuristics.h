@@ -188,6 +188,21 @@ PDFSIM_FUNC pdfsim_bool pdfsim_heuristic_uses_lobes(PdfsimParams p)
     return p.heuristic == PDFSIM_HEURISTIC_SIMILARITY || p.heuristic == PDFSIM_HEURISTIC_HYBRID;
 }
 
+// True when pdfsim_temporal_merge runs the dark-history test: p.visibility_reuse is DARK_HISTORY under a
+// heuristic that compares lobes, or DARK_HISTORY_ALL, and bias correction is off (the correction
+// already shadow-tests the history's sample wherever the merge keeps it). Why only the lobe
+// heuristics by default: the test removes what earlier frames let into a dark pixel, which pays
+// only where the spatial pass keeps it from coming back. The lobe tests do (a lit neighbour's sharp
+// lobe against a uniform one weighs below the acceptance floor); the geometric test brings its
+// leak back every frame, so there the test only turns the leak into flicker (measured on the
+// detail scene: flicker 0.024 -> 0.038, contact-shadow SMAPE 0.194 -> 0.209; docs/math.md s.7).
+PDFSIM_FUNC pdfsim_bool pdfsim_dark_history_test_active(PdfsimParams p)
+{
+    if (pdfsim_bias_correction_active(p)) return false;
+    if (p.visibility_reuse == PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL) return true;
+    return p.visibility_reuse == PDFSIM_VISIBILITY_REUSE_DARK_HISTORY && pdfsim_heuristic_uses_lobes(p);
+}
+
 // The acceptance weight of neighbour b for pixel a under p.heuristic (PDFSIM_HEURISTIC_*), with
 // both comparison lobes supplied (pdfsim_comparison_lobe of a.lobe and b.lobe, or
 // pdfsim_comparison_lobe_unpack; they are read only when pdfsim_heuristic_uses_lobes(p)). The

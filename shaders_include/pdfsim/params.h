@@ -37,6 +37,14 @@ PDFSIM_CONST pdfsim_uint PDFSIM_BIAS_CORRECTION_RAY_TRACED = 1u;  // with visibi
                                                                   // pdfsim_bridge_visible_conservative (extra rays per
                                                                   // pixel: temporal <= 2, spatial <= spatial_samples + 1)
 
+// PdfsimParams.visibility_reuse: what the shadow rays of visibility reuse test [Bitterli 2020].
+PDFSIM_CONST pdfsim_uint PDFSIM_VISIBILITY_REUSE_OFF = 0u;   // no test: occluded samples keep their weight
+PDFSIM_CONST pdfsim_uint PDFSIM_VISIBILITY_REUSE_ON = 1u;    // the initial sample: occluded, W = 0 (the talk's)
+// DARK_HISTORY (the default) adds the dark-history test of pdfsim_temporal_merge under the lobe heuristics;
+// DARK_HISTORY_ALL under every heuristic, for comparison (measured worse for the geometric test, docs/math.md s.7).
+PDFSIM_CONST pdfsim_uint PDFSIM_VISIBILITY_REUSE_DARK_HISTORY = 2u;      // ON + the dark-history test (SIMILARITY, HYBRID)
+PDFSIM_CONST pdfsim_uint PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL = 3u;  // ON + the dark-history test (every heuristic)
+
 // PdfsimParams.acceptance: how a similarity S becomes an acceptance weight.
 PDFSIM_CONST pdfsim_uint PDFSIM_ACCEPTANCE_SOFT = 0u;  // weight S^beta
 PDFSIM_CONST pdfsim_uint PDFSIM_ACCEPTANCE_HARD = 1u;  // 1 if S^beta > hard_threshold else 0
@@ -100,8 +108,14 @@ struct PdfsimParams
     pdfsim_float spatial_radius;    // pixels; 30 [RTXDI 3.0 default 32, Falcor 30], a value for 1080p: the
                                     // geometric tests' leak follows the radius's share of the image, so scale it
                                     // with the lighting's width (docs/results.md "The spatial radius")
-    pdfsim_uint visibility_reuse;   // 1: shadow-test the initial sample and zero W when occluded [Bitterli 2020];
-                                    // biases the pairwise modes unless bias_correction = RAY_TRACED
+    pdfsim_uint visibility_reuse;   // PDFSIM_VISIBILITY_REUSE_*; default DARK_HISTORY. Not OFF: shadow-test the
+                                    // initial sample and zero W when occluded [Bitterli 2020]; biases the pairwise
+                                    // modes unless bias_correction = RAY_TRACED. DARK_HISTORY adds the dark-history
+                                    // test (pdfsim_temporal_merge): where the pixel's lobe has seen no light and this
+                                    // frame's estimator sample was occluded, the history's sample is shadow-tested
+                                    // and dropped (W = 0) when occluded, so a lit sample that reuse let into a dark
+                                    // pixel does not stay there for the history's length; at most one ray per pixel
+                                    // (0.004 per pixel on the detail scene) [chosen here; measured, docs/math.md s.7]
     pdfsim_uint estimator_sample;   // PDFSIM_ESTIMATOR_SAMPLE_*; default SHARED (no extra ray [talk]; measured in docs/math.md s.7)
     pdfsim_uint frame_index;        // increments every frame; seeds the random streams
 
@@ -188,7 +202,7 @@ PDFSIM_FUNC PdfsimParams pdfsim_params_default()
     p.initial_candidates = 32u;
     p.spatial_samples = 4u;
     p.spatial_radius = 30.0f;
-    p.visibility_reuse = 1u;
+    p.visibility_reuse = PDFSIM_VISIBILITY_REUSE_DARK_HISTORY;
     p.estimator_sample = PDFSIM_ESTIMATOR_SAMPLE_SHARED;
     p.frame_index = 0u;
     p.viewport_width = 0u;

@@ -170,6 +170,9 @@ PDFSIM_FUNC PdfsimTemporalHistory pdfsim_temporal_reproject(PdfsimBridgeSurface 
 //    light pose;
 //  - with bias correction (pdfsim_bias_correction_active) the weights see the conservative
 //    visibility of the samples they evaluate, at most 2 rays, counted in shadow_rays;
+//  - dark-history test (pdfsim_dark_history_test_active): where the lobe has seen no light and this
+//    frame's estimator sample was occluded, the history's sample (W > 0) is shadow-tested at the
+//    current surface and, occluded, gets W = 0 before the merge; one ray, counted in shadow_rays;
 //  - visibility change (p.visibility_change_factor < 1 with visibility reuse): where the lobe has
 //    seen light but this frame's estimator sample was occluded, the history's sample (W > 0) is
 //    shadow-tested at the current surface; occluded, it scales the lobe history by the factor
@@ -228,6 +231,22 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     // keeps its weight, so there is no darkened history to replace.
     pdfsim_bool corrected = pdfsim_bias_correction_active(p);
     pdfsim_bool inv_m = p.normalization == PDFSIM_NORMALIZATION_INV_M;
+    // Dark-history test. Under visibility reuse a pixel's history can hold a light sample it never
+    // tested itself: one the spatial pass brought from a lit neighbour, with the neighbour's
+    // visibility (a young pixel's geometric fallback does this at a shadow edge). At 1 rpp no ray
+    // tests it again, and where every fresh sample is occluded nothing replaces it: it fades only as
+    // the merges dilute it (about 0.89x per frame on the detail scene). A lobe that has seen no light
+    // (weight 0) and an occluded own sample this frame are the evidence that the pixel may be in
+    // shadow; only then is the history's sample tested here. Occluded, it contributes nothing to
+    // this pixel's integral, so W = 0 is its true value, not a darkening; the merge still counts its
+    // M. A pixel that sees light again fails the gate by its own visible sample.
+    pdfsim_bool own_sample_occluded = !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f);
+    if (pdfsim_dark_history_test_active(p) && h_has && h.W > 0.0f && th_c > 0.0f && !(res.lobe.weight > 0.0f) &&
+        own_sample_occluded)
+    {
+        res.shadow_rays += 1u;
+        if (!pdfsim_bridge_visible_conservative(surface, h.light_id, h.light_uv, false)) h.W = 0.0f;
+    }
     pdfsim_float rise = p.history_rise_ratio;
     if (p.visibility_reuse != 0u && inv_m && !corrected && pdfsim_is_finite(rise) && rise >= 1.0f &&
         tc_c * current.W > rise * (th_c * h.W))
@@ -285,8 +304,7 @@ PDFSIM_FUNC PdfsimTemporalResult pdfsim_temporal_merge(PdfsimReservoir current, 
     // at this pixel by the initial pass, was occluded. A pixel that keeps seeing light needs no
     // test. Measured on the sample's moving occluder (docs/math.md s.7): the gates take the test
     // from 0.94 to 0.02 extra rays per pixel and keep most of its gain.
-    pdfsim_bool lit_lobe_own_sample_occluded =
-        res.lobe.weight > 0.0f && !(pdfsim_sanitize_weight(history_input.estimator_weight) > 0.0f);
+    pdfsim_bool lit_lobe_own_sample_occluded = res.lobe.weight > 0.0f && own_sample_occluded;
     pdfsim_float vis_factor = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f);
     pdfsim_bool vis_test = vis_factor < 1.0f && p.visibility_reuse != 0u && h_has && h.W > 0.0f && th_c > 0.0f &&
                            lit_lobe_own_sample_occluded;

@@ -365,7 +365,7 @@ inline pdfsim::PdfsimParams adversarial_params(Rng& r)
     if (r.coin(0.5)) p.spatial_samples = r.below(20);
     else if (r.coin(0.3)) p.spatial_samples = any_uint(r);
     f(p.spatial_radius);
-    u(p.visibility_reuse, 2);
+    u(p.visibility_reuse, 4);  // OFF, ON, DARK_HISTORY, DARK_HISTORY_ALL or garbage
     u(p.estimator_sample, 2);
     if (r.coin(0.1)) p.viewport_width = any_uint(r);
     if (r.coin(0.1)) p.viewport_height = any_uint(r);

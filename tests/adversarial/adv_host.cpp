@@ -61,7 +61,7 @@ bool documented_valid(const PdfsimParams& p)
            p.estimator_cap <= PDFSIM_LOBE_MAX_COUNT - 1.0f && fin(p.history_cap) && p.history_cap >= 0.0f &&
            p.initial_candidates >= 1u && p.initial_candidates <= PDFSIM_MAX_INITIAL_CANDIDATES &&
            p.spatial_samples <= PDFSIM_MAX_SPATIAL_SAMPLES && fin(p.spatial_radius) && p.spatial_radius >= 1.0f &&
-           p.estimator_sample <= PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT &&
+           p.estimator_sample <= PDFSIM_ESTIMATOR_SAMPLE_INDEPENDENT && p.visibility_reuse <= PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL &&
            p.temporal_search_radius <= PDFSIM_MAX_TEMPORAL_SEARCH_RADIUS && fin(p.temporal_normal_threshold) &&
            p.temporal_normal_threshold >= -1.0f && p.temporal_normal_threshold <= 1.0f && fin(p.temporal_depth_threshold) &&
            fin(p.visibility_change_factor) && p.visibility_change_factor >= 0.0f && p.visibility_change_factor <= 1.0f &&
@@ -145,12 +145,12 @@ TEST_CASE("adversarial: validate_params rejects NaN and Inf in every float field
     });
 }
 
-// docs/api.md documents large_sharpness_approx, visibility_reuse and bias_correction as 0/1.
+// docs/api.md documents large_sharpness_approx and bias_correction as 0/1, visibility_reuse as 0..3.
 TEST_CASE("adversarial: validate_params rejects 0/1 fields outside {0, 1}", "[adversarial][host]")
 {
     expect_rejected({
         ADV_BAD_U(large_sharpness_approx, 2u), ADV_BAD_U(large_sharpness_approx, 0xffffffffu),
-        ADV_BAD_U(visibility_reuse, 2u), ADV_BAD_U(visibility_reuse, 0xffffffffu),
+        ADV_BAD_U(visibility_reuse, 4u), ADV_BAD_U(visibility_reuse, 0xffffffffu),
         ADV_BAD_U(bias_correction, 2u), ADV_BAD_U(bias_correction, 0xffffffffu),
     });
 }

@@ -393,12 +393,14 @@ PdfsimTemporalResult run_temporal(StageChecks& F, adv::Rng& rng, const PdfsimPar
                        "previous_pixel farther than the search radius from the reprojected pixel" + in());
     }
     // Bias correction: at most 2 conservative rays, all counted; without it at most the one ray of
-    // the visibility-change test (visibility_change_factor < 1 with visibility reuse), else none.
+    // the visibility-change test (visibility_change_factor < 1 with visibility reuse) or of the
+    // dark-history test (they exclude each other: a lit lobe, a dark one), else none.
     const bool vis_change = pdfsim_clamp_finite(p.visibility_change_factor, 0.0f, 1.0f) < 1.0f && p.visibility_reuse != 0u;
+    const bool one_test = vis_change || pdfsim_dark_history_test_active(p);
     ADV_EXPECT(F.temp_calls,
                c.visible_conservative == res.shadow_rays &&
-                   res.shadow_rays <= (pdfsim_bias_correction_active(p) ? 2u : (vis_change ? 1u : 0u)),
-               "bias-correction and visibility-change rays" + in());
+                   res.shadow_rays <= (pdfsim_bias_correction_active(p) ? 2u : (one_test ? 1u : 0u)),
+               "bias-correction, visibility-change and dark-history rays" + in());
     return res;
 }
 

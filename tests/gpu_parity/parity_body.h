@@ -202,7 +202,8 @@ PDFSIM_FUNC PdfsimParams parity_stage_params(pdfsim_uint row)
     p.acceptance = (a >> 5u) & 1u;
     p.hybrid_count = (a >> 6u) & 1u;
     p.large_sharpness_approx = (a >> 7u) & 1u;
-    p.visibility_reuse = (a >> 8u) & 1u;
+    // Off for half the rows; else ON, DARK_HISTORY or DARK_HISTORY_ALL (from the frame index's bits).
+    p.visibility_reuse = ((a >> 8u) & 1u) == 0u ? PDFSIM_VISIBILITY_REUSE_OFF : 1u + (p.frame_index >> 7u) % 3u;
     p.estimator_sample = (a >> 9u) & 1u;
     p.initial_candidates = (a >> 10u) % 70u;  // 0 and > 64 test the clamp
     p.spatial_samples = (a >> 17u) % 18u;     // 16, 17 test the clamp
@@ -583,7 +584,11 @@ PDFSIM_FUNC void parity_eval(pdfsim_uint fn, pdfsim_uint row, pdfsim_uint rows)
             pk.data = parity_u(row, 2u);
             parity_out_vmf(o + 4u, pdfsim_comparison_lobe_unpack(pk, p));
         }
-        else if (fn == 96u) PARITY_STORE_F(o, pdfsim_heuristic_uses_lobes(p) ? 1.0f : 0.0f);
+        else if (fn == 96u)
+        {
+            PARITY_STORE_F(o, pdfsim_heuristic_uses_lobes(p) ? 1.0f : 0.0f);
+            PARITY_STORE_F(o + 1u, pdfsim_dark_history_test_active(p) ? 1.0f : 0.0f);
+        }
         else
         {
             PdfsimVmf ca = pdfsim_comparison_lobe(na.lobe, p);

@@ -579,7 +579,7 @@ const std::vector<FunctionInfo>& functions()
         {93, "pdfsim_comparison_lobe", "heuristics", kRel, kUnitFloor, all_rows},
         {94, "pdfsim_comparison_similarity", "heuristics", kRel, kUnitFloor, all_rows},
         {95, "pdfsim_acceptance_with_lobes (all heuristics)", "heuristics", kRel, kUnitFloor, all_rows, 0, nullptr, acceptance_dispatch_beta},
-        {96, "pdfsim_heuristic_uses_lobes", "heuristics", kRel, kRelOnly, all_rows},
+        {96, "pdfsim_heuristic_uses_lobes, pdfsim_dark_history_test_active", "heuristics", kRel, kRelOnly, all_rows},
         {97, "pdfsim_temporal_merge", "stages", kRel, kUnitFloor, all_rows},
         {98, "pdfsim_temporal_reproject", "stages", kRel, kUnitFloor, all_rows},
         {99, "pdfsim_reprojected_pixel", "temporal helpers", kRel, kRelOnly, all_rows},

@@ -12,11 +12,14 @@
 //    unbiased: over the shadow pixels and over the whole image the mean of several seeds lies
 //    within 4 standard errors of the reference.
 //  - presampled light tiles (--light-tiles) keep that configuration unbiased.
+//  - on `detail` (128 x 72, 2 px radius): the dark-history test clears the light the hybrid's first
+//    frames let into the pixels the reference leaves black; the geometric test is left as it was.
 // Shadow pixels: reference luminance above 0 and below half the mean over lit pixels.
 #include "sample_vulkan_support.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -151,4 +154,66 @@ TEST_CASE("sample_vulkan: presampled light tiles keep the unbiased configuration
     check_unbiased("--method hybrid --rpp 1 --normalization pairwise_soft --bias-correction ray_traced --light-tiles 16 "
                    "--light-tile-size 256",
                    {41u, 42u, 43u, 44u});
+}
+
+// The dark-history test (params.h PDFSIM_VISIBILITY_REUSE_DARK_HISTORY, default under the lobe
+// heuristics) on the `detail` scene at 1 rpp and the talk's radius share (2 px at 128 x 72): the
+// reference leaves 139 pixels black (under the books, between the blocks). In its first frames the
+// hybrid runs the geometric test (lobe counts below N0 + 1), which passes lit neighbours' samples
+// into them with the neighbours' visibility; at 1 rpp no ray tests those samples again, and the
+// temporal history keeps them (about 0.89x per frame). Measured 2026-12-25 at frame 31, the mean
+// over those pixels relative to the median lit reference pixel: without the test 1.1e-3 (136 of 139
+// pixels above 0), with it 4e-19 (1 pixel, 5e-17); geometric (which refills them every frame) 0.34;
+// pdfsim exactly 0 either way; 1.0036 rays per pixel against 0.9996. Asserted: without the test the
+// residual is there (> 1e-4), with it under 1e-3 of that; the test costs under 1 % more rays; the
+// geometric test's images are bit-identical with the default and with the test off (the default
+// runs it only under the lobe heuristics) and differ with `all`.
+TEST_CASE("sample_vulkan: detail at 1 rpp - the dark-history test clears the hybrid's early light from the pixels "
+          "the reference leaves black",
+          "[sample_vulkan][gpu]") {
+    const std::string scene = "--scene detail --width 128 --height 72 --frames 32 --warmup 1 --radius 2 --seed 1";
+    const std::string ref_dir = fresh_dir("dark_history_reference");
+    RunResult rr = run_sample(scene + " --reference --reference-samples 512 --out '" + ref_dir + "'");
+    INFO(rr.output);
+    REQUIRE(rr.status == 0);
+    const vgb::ImageRGBA ref = read_image(ref_dir, "reference");
+    const size_t n = size_t(ref.width) * ref.height;
+    std::vector<size_t> black;
+    std::vector<double> lit;
+    for (size_t i = 0; i < n; ++i) {
+        if (luminance(ref, i) == 0.0) black.push_back(i);
+        else lit.push_back(luminance(ref, i));
+    }
+    REQUIRE(black.size() > 50);
+    REQUIRE(lit.size() > n / 2);
+    std::nth_element(lit.begin(), lit.begin() + lit.size() / 2, lit.end());
+    const double median_lit = lit[lit.size() / 2];
+    struct Run {
+        vgb::ImageRGBA image;
+        double residual = 0;  // mean luminance over the black pixels / median lit reference
+        double rays = 0;      // rpp_traced
+    };
+    auto render_run = [&](const std::string& args) {
+        const std::string out = fresh_dir("dark_history");
+        RunResult run = run_sample(scene + " " + args + " --out '" + out + "'");
+        INFO(run.output);
+        REQUIRE(run.status == 0);
+        Run r;
+        r.image = read_image(out, "beauty");
+        for (size_t i : black) r.residual += luminance(r.image, i);
+        r.residual /= double(black.size()) * median_lit;
+        r.rays = read_record(out).at("rpp_traced").get<double>();
+        return r;
+    };
+    const Run on = render_run("--method hybrid"), off = render_run("--method hybrid --dark-history-test off");
+    INFO("hybrid residual in the black pixels: with the test " << on.residual << " (" << on.rays << " rays per pixel), without "
+                                                               << off.residual << " (" << off.rays << ")");
+    CHECK(off.residual > 1e-4);
+    CHECK(on.residual < 1e-3 * off.residual);
+    CHECK(on.rays < 1.01 * off.rays);
+    const Run geo = render_run("--method geometric"), geo_off = render_run("--method geometric --dark-history-test off"),
+              geo_all = render_run("--method geometric --dark-history-test all");
+    INFO("geometric residual: default " << geo.residual << ", off " << geo_off.residual << ", all " << geo_all.residual);
+    CHECK(geo.image.rgba == geo_off.image.rgba);
+    CHECK(geo.image.rgba != geo_all.image.rgba);
 }

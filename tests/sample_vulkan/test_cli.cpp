@@ -39,6 +39,8 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
         {"--estimator-cap 0.5", "--estimator-cap"},
         {"--estimator-cap 31", "--estimator-cap"},
         {"--history-cap 0", "--history-cap"},
+        {"--dark-history-test on", "--dark-history-test"},
+        {"--dark-history-test 2", "--dark-history-test"},
         {"--history-rise-ratio 0.5", "--history-rise-ratio"},
         {"--history-rise-ratio -1", "--history-rise-ratio"},
         {"--history-rise-ratio nan", "--history-rise-ratio"},
@@ -83,7 +85,7 @@ TEST_CASE("sample_vulkan: bad command lines and scene files exit 2 naming the pr
     RunResult help = run_sample("--help");
     CHECK(help.status == 0);
     CHECK(help.output.find("--rpp") != std::string::npos);
-    for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--history-rise-ratio", "--alpha", "--beta",
+    for (const char* opt : {"--hybrid-count", "--n0", "--moving-light-lambda", "--estimator-cap", "--history-cap", "--history-rise-ratio", "--dark-history-test", "--alpha", "--beta",
                             "--acceptance", "--estimator-sample", "--trace-reference", "--reference-cache",
                             "--paired-spatial-timing", "--neighbor-scaling-timing"}) {
         INFO("--help lists " << opt);

@@ -528,6 +528,96 @@ TEST_CASE("stage contracts: the temporal merge shortens the lobe where the histo
 }
 
 // ---------------------------------------------------------------------------------------------
+// Temporal merge: the dark-history test (params.h PDFSIM_VISIBILITY_REUSE_DARK_HISTORY). This
+// frame's sample was occluded (current W 0, estimator weight 0) and the lobe has seen no light
+// (weight 0, count 10); the history holds a sample with W 1 and target 1, M 5, capped at
+// history_cap 4 x 1 = 4. The bridge answers every shadow ray with `visible`. Expected, by hand from
+// the 1/M formula: history kept, W = (0 x 1 + 1 x 1 x 4) / (1 x (1 + 4)) = 0.8 with its light;
+// history occluded now and tested, W = 0 (nothing of it is merged). The test runs (one ray, counted
+// and seen by the bridge) only under a lobe heuristic with DARK_HISTORY, or any heuristic with
+// DARK_HISTORY_ALL; not with ON, a lit lobe, a visible own sample, a history W of 0, or bias
+// correction (whose own ray on the kept sample does the job: one ray, not two). Mutations caught
+// (see the report): the drop removed (W 0.8), the heuristic gate removed (geometric tests), the
+// lobe gate removed (a ray on the lit lobe), the ray not counted.
+// ---------------------------------------------------------------------------------------------
+TEST_CASE("stage contracts: the temporal merge drops an occluded history sample from a pixel that has seen no light", "[stages][cpu]")
+{
+    reset_state();
+    struct Case
+    {
+        const char* name;
+        pdfsim_uint heuristic, visibility_reuse, bias_correction, normalization;
+        bool visible_now, lit_lobe;
+        float estimator_weight, history_w;
+        double expect_w;
+        pdfsim_uint expect_rays;
+    };
+    const pdfsim_uint H = PDFSIM_HEURISTIC_HYBRID, S = PDFSIM_HEURISTIC_SIMILARITY, G = PDFSIM_HEURISTIC_GEOMETRIC;
+    const pdfsim_uint DH = PDFSIM_VISIBILITY_REUSE_DARK_HISTORY, ALL = PDFSIM_VISIBILITY_REUSE_DARK_HISTORY_ALL;
+    const pdfsim_uint OFF = PDFSIM_BIAS_CORRECTION_OFF, INV_M = PDFSIM_NORMALIZATION_INV_M;
+    const Case cases[] = {
+        {"hybrid, occluded now", H, DH, OFF, INV_M, false, false, 0.0f, 1.0f, 0.0, 1u},
+        {"hybrid, visible now", H, DH, OFF, INV_M, true, false, 0.0f, 1.0f, 0.8, 1u},
+        {"similarity, occluded now", S, DH, OFF, INV_M, false, false, 0.0f, 1.0f, 0.0, 1u},
+        {"geometric, DARK_HISTORY (lobe heuristics only)", G, DH, OFF, INV_M, false, false, 0.0f, 1.0f, 0.8, 0u},
+        {"geometric, DARK_HISTORY_ALL, occluded now", G, ALL, OFF, INV_M, false, false, 0.0f, 1.0f, 0.0, 1u},
+        {"hybrid, ON (the talk's)", H, PDFSIM_VISIBILITY_REUSE_ON, OFF, INV_M, false, false, 0.0f, 1.0f, 0.8, 0u},
+        {"hybrid, lit lobe", H, DH, OFF, INV_M, false, true, 0.0f, 1.0f, 0.8, 0u},
+        {"hybrid, own sample visible", H, DH, OFF, INV_M, false, false, 1.0f, 1.0f, 0.8, 0u},
+        {"hybrid, history W 0", H, DH, OFF, INV_M, false, false, 0.0f, 0.0f, 0.0, 0u},
+        {"hybrid, ray traced correction", H, DH, PDFSIM_BIAS_CORRECTION_RAY_TRACED, INV_M, false, false, 0.0f, 1.0f, 0.0, 1u},
+    };
+    for (const Case& c : cases)
+    {
+        state().visible = c.visible_now;
+        state().conservative_rays = 0;
+        PdfsimParams p = base_params();
+        p.moving_light_lambda = 0.0f;
+        p.heuristic = c.heuristic;
+        p.visibility_reuse = c.visibility_reuse;
+        p.bias_correction = c.bias_correction;
+        p.normalization = c.normalization;
+        MergeFixture fx = merge_fixture(c.history_w);
+        fx.current.W = 0.0f;
+        fx.input.estimator_weight = c.estimator_weight;
+        if (!c.lit_lobe)
+        {
+            fx.history.lobe.mean = glm::vec3(0.0f);
+            fx.history.lobe.weight = 0.0f;
+        }
+        const PdfsimTemporalResult r =
+            pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input, pdfsim_uint2(4u, 4u), p);
+        INFO(c.name << ": W " << r.reservoir.W << " (expected " << c.expect_w << "), light " << r.reservoir.light_id
+                    << ", shadow_rays " << r.shadow_rays << ", bridge rays " << state().conservative_rays << " (expected "
+                    << c.expect_rays << ")");
+        CHECK(std::fabs(double(r.reservoir.W) - c.expect_w) <= 1e-6);
+        if (c.expect_w > 0.0) CHECK(r.reservoir.light_id == 101u);
+        CHECK(r.shadow_rays == c.expect_rays);
+        CHECK(state().conservative_rays == int(c.expect_rays));
+    }
+    // The pairwise normalization drops the same sample: with it kept, W > 0; dropped, W = 0.
+    for (bool visible : {false, true})
+    {
+        state().visible = visible;
+        state().conservative_rays = 0;
+        PdfsimParams p = base_params();
+        p.moving_light_lambda = 0.0f;
+        p.normalization = PDFSIM_NORMALIZATION_PAIRWISE;
+        MergeFixture fx = merge_fixture(1.0f);
+        fx.current.W = 0.0f;
+        fx.history.lobe.mean = glm::vec3(0.0f);
+        fx.history.lobe.weight = 0.0f;
+        const PdfsimTemporalResult r =
+            pdfsim_temporal_merge(fx.current, flat_surface(glm::vec3(0.0f)), fx.history, fx.input, pdfsim_uint2(4u, 4u), p);
+        INFO("pairwise, history visible now: " << visible << ", W " << r.reservoir.W);
+        CHECK(r.shadow_rays == 1u);
+        if (visible) CHECK(r.reservoir.W > 0.0f);
+        else CHECK(r.reservoir.W == 0.0f);
+    }
+    reset_state();
+}
+
+// ---------------------------------------------------------------------------------------------
 // Temporal merge: the history rise (params.h history_rise_ratio r). All targets are 1, so a
 // sample's contribution p^ W is its W. This frame's reservoir has W 1 (visible) and M 1; the
 // history has M 5, capped first at history_cap 4 x 1 = 4. Where 1 > r x history W (visibility
