@@ -84,16 +84,25 @@ TEST_CASE("sample_vulkan: with presampled light tiles the HLSL builds give the G
 TEST_CASE("sample_vulkan: rays per pixel traced follow --rpp", "[sample_vulkan][gpu]") {
     // Each surface pixel with a sample traces the visibility-reuse ray, and the final ray on the
     // 2x2 rotating mask for (rpp - 1) of the pixels; pixels without any light sample trace none.
+    // That is the budget without the dark-history test (--dark-history-test off). The default adds
+    // its one ray only in pixels whose lobe has seen no light, whose own sample was occluded and
+    // whose history holds a sample (params.h PDFSIM_VISIBILITY_REUSE_DARK_HISTORY): a few, so at
+    // most 1 % of a ray per pixel more here (measured: 1.0007 at rpp 1).
     for (const char* rpp : {"1", "1.5", "2"}) {
-        const std::string out = fresh_dir(std::string("rpp_") + rpp);
-        RunResult r = run_sample(std::string(kArgs) + " --rpp " + rpp + " --out '" + out + "'");
-        INFO(r.output);
-        REQUIRE(r.status == 0);
-        double traced = read_record(out)["rpp_traced"].get<double>();
-        double asked = std::stod(rpp);
-        INFO("rpp " << rpp << " traced " << traced);
-        CHECK(traced <= asked + 1e-9);
-        CHECK(traced >= asked - 0.05);
+        auto traced_of = [&](const std::string& extra, const std::string& tag) {
+            const std::string out = fresh_dir(std::string("rpp_") + rpp + tag);
+            RunResult r = run_sample(std::string(kArgs) + " --rpp " + rpp + extra + " --out '" + out + "'");
+            INFO(r.output);
+            REQUIRE(r.status == 0);
+            return read_record(out)["rpp_traced"].get<double>();
+        };
+        const double off = traced_of(" --dark-history-test off", "_off"), traced = traced_of("", "");
+        const double asked = std::stod(rpp);
+        INFO("rpp " << rpp << " traced " << off << " without the dark-history test, " << traced << " with it");
+        CHECK(off <= asked + 1e-9);
+        CHECK(off >= asked - 0.05);
+        CHECK(traced >= off);
+        CHECK(traced <= off + 0.01);
     }
 }
 

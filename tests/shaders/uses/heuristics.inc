@@ -24,6 +24,7 @@
     PdfsimVmf ca = pdfsim_comparison_lobe(a.lobe, p);
     acc_f += pdfsim_acceptance_with_lobes(a, b, ca, pdfsim_comparison_lobe(b.lobe, p), p) + pdfsim_comparison_similarity(ca, ca, p);
     acc_f += pdfsim_heuristic_uses_lobes(p) ? 1.0f : 0.0f;
+    acc_f += pdfsim_dark_history_test_active(p) ? 1.0f : 0.0f;
     acc_f += pdfsim_lin_connection_gate(a.connection_length, p);
     PdfsimPackedLobeState pk;
     pk.data = T_U(18);
