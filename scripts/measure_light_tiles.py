@@ -29,6 +29,7 @@ import statistics
 import subprocess
 import sys
 
+from measure_radius import size_arg  # the same WxH parsing
 from traced_runs import run as traced_run
 
 SCENE = "contact"
@@ -62,7 +63,7 @@ def main():
         tiles = [int(x) for x in a.tiles.split(",")]
         sizes = [int(x) for x in a.sizes.split(",")]
         seeds = [int(x) for x in a.seeds.split(",")]
-        tw, th = (int(x) for x in a.timing_size.lower().split("x"))
+        tw, th = size_arg(a.timing_size)
     except ValueError:
         ap.error("--tiles, --sizes, --seeds: comma-separated integers; --timing-size WxH")
     if a.repeats < 1:
