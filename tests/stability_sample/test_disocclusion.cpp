@@ -3,8 +3,9 @@
 // frame 32; lights static). Variants: geometric, the hybrid as shipped (driven by the lobe's
 // frame count, N0 = 4, temporal history cap 4), the talk's hybrid (driven by the reservoir's M,
 // --hybrid-count reservoir, with the talk's N0 = 20 and RTXDI's history cap of 20) and the
-// previous default (lobe count, N0 = 20, history cap 20), each on kSeeds seeds, one run of frames
-// 0..kLastFrame each.
+// previous default (lobe count, N0 = 20, history cap 20), the similarity alone (no fallback for
+// young pixels), and geometric, the default and the similarity alone again at the talk's radius
+// share (2 px), each on kSeeds seeds, one run of frames 0..kLastFrame each.
 //
 // The revealed pixels' error at every age, exactly, from the trace's age histogram (pixel-
 // weighted over all frames): the scene is static until frame 31, so frame f < 15 holds every
@@ -21,8 +22,10 @@
 //    into the temporal history stays there for about the history cap, 20 frames) and 20 for the
 //    talk's M-driven version: reported (CHECK_NOFAIL);
 //  - disocclusion: at every age 1..15 the revealed pixels' SMAPE of each hybrid variant is at
-//    most geometric's + 0.02, geometric run with the variant's history cap (the issue's 2 % SMAPE; the seed-to-seed standard error of the
+//    most geometric's + 0.02, geometric run with the variant's history cap and radius (the issue's 2 % SMAPE; the seed-to-seed standard error of the
 //    difference is printed: below 0.007 at every age);
+//  - the failure the hybrid's fallback is for: at 2 px the similarity alone is worse than
+//    geometric at age 1 by more than 0.02 (mean minus two standard errors; measured +0.053);
 //  - "returns to steady error within as many frames as geometric": steady = the same pixels'
 //    SMAPE at the last frame (age 25: the lobe count is capped at 21, the hybrid all similarity),
 //    from beauty.exr / reference.exr over the pixels whose age was 1 at frame 32 (age.exr of a
@@ -54,18 +57,34 @@ struct Variant {
     const char* args;
 };
 // 0 geometric, 1 the default, 2 the talk's version, 3 the previous default, 4 geometric with the
-// history cap of 2 and 3 (their baseline: a shorter cap helps geometric's revealed pixels too).
+// history cap of 2 and 3 (their baseline: a shorter cap helps geometric's revealed pixels too),
+// 5 the similarity alone (no fallback for young pixels), 6-8 geometric, the default and the
+// similarity alone at the talk's radius share: its 30 px at 1920 wide are 1.5 px at 96, so 2 px.
+// The default radius of 30 px spans a third of this 96-pixel-wide image, where the geometric
+// test's leak (which the hybrid's young pixels inherit) is far larger than at the talk's share.
 const Variant kVariants[] = {
     {"geometric", "--method geometric"},
     {"hybrid lobe N0=4 h4 (default)", "--method hybrid"},
     {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20"},
     {"hybrid lobe N0=20 h20 (before)", "--method hybrid --n0 20 --history-cap 20"},
     {"geometric h20", "--method geometric --history-cap 20"},
+    {"similarity alone", "--method pdfsim"},
+    {"geometric 2 px", "--method geometric --radius 2"},
+    {"hybrid default 2 px", "--method hybrid --radius 2"},
+    {"similarity alone 2 px", "--method pdfsim --radius 2"},
 };
-enum { kGeometric = 0, kDefault = 1, kTalk = 2, kBefore = 3, kGeometric20 = 4 };
-// The geometric run a hybrid variant is compared with (same history cap).
-size_t base_of(size_t vi) { return vi == kTalk || vi == kBefore ? size_t(kGeometric20) : size_t(kGeometric); }
-bool is_geometric(size_t vi) { return vi == kGeometric || vi == kGeometric20; }
+enum {
+    kGeometric = 0, kDefault = 1, kTalk = 2, kBefore = 3, kGeometric20 = 4,
+    kSimilarity = 5, kGeometricR2 = 6, kDefaultR2 = 7, kSimilarityR2 = 8
+};
+// The geometric run a variant is compared with (same history cap and radius).
+size_t base_of(size_t vi) {
+    if (vi == kTalk || vi == kBefore) return kGeometric20;
+    if (vi == kDefaultR2 || vi == kSimilarityR2) return kGeometricR2;
+    return kGeometric;
+}
+bool is_geometric(size_t vi) { return vi == kGeometric || vi == kGeometric20 || vi == kGeometricR2; }
+bool is_similarity(size_t vi) { return vi == kSimilarity || vi == kSimilarityR2; }
 
 // SMAPE over the pixels of `mask`: mean over pixels and RGB of 2|a - r| / (|a| + |r|), 0 where
 // both are 0 (the trace's definition).
@@ -175,7 +194,8 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
             std::printf(" %.4f", mean(s));
             if (rec < 0 && mean(s) <= 1.1 * steady) rec = age;
         }
-        std::printf("; within 10 %% from age %d\n", rec);
+        if (rec < 0) std::printf("; not within 10 %% by age %d\n", kAges);
+        else std::printf("; within 10 %% from age %d\n", rec);
         recover.push_back(rec < 0 ? kAges + 1 : rec);
     }
     for (size_t vi = 1; vi < all.size(); ++vi) {
@@ -186,9 +206,24 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
             for (size_t s = 0; s < kSeeds.size(); ++s) d.push_back(all[vi].revealed[s][size_t(age - 1)] - all[g].revealed[s][size_t(age - 1)]);
             if (age == 1 || age == 2 || age == 5 || age == 15)
                 std::printf("  %-28s minus %s at age %2d: %s\n", kVariants[vi].name, kVariants[g].name, age, describe(d).c_str());
+            if (is_similarity(vi)) continue;  // no fallback for young pixels: asserted below
             INFO(kVariants[vi].name << " minus " << kVariants[g].name << " at age " << age << ": " << describe(d));
             CHECK(mean(d) <= 0.02);
         }
+    }
+    // The failure the hybrid exists for (the talk: "significant bias & variance when the
+    // accumulated sample count is small, e.g. temporal disocclusions"): at the talk's radius share
+    // the similarity alone, whose lobes are fitted from one or two samples, is worse than geometric
+    // in freshly revealed pixels by more than the issue's 2 % SMAPE (measured 2026-12-25: +0.053
+    // at age 1); the hybrid, which uses the geometric test there, is not (the loop above). At the
+    // default 30 px it is the other way round (the similarity alone is better at every age: the
+    // geometric test's leak across a third of the image costs more than the young lobes' noise),
+    // printed above.
+    {
+        std::vector<double> d;
+        for (size_t s = 0; s < kSeeds.size(); ++s) d.push_back(all[kSimilarityR2].revealed[s][0] - all[kGeometricR2].revealed[s][0]);
+        INFO("similarity alone minus geometric at 2 px, revealed pixels at age 1: " << describe(d));
+        CHECK(mean(d) - 2.0 * standard_error(d) > 0.02);
     }
     // "Returns to steady error within as many frames as geometric does", read two ways:
     //  (a) each method within 10 % of its OWN steady error: geometric's revealed error is already
@@ -197,7 +232,7 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
     //      hold for any hybrid setting; reported (CHECK_NOFAIL), not counted;
     //  (b) the hybrid within 10 % of GEOMETRIC's steady error (or below) at every age from the age
     //      at which geometric gets there: asserted.
-    for (size_t vi : {size_t(kDefault), size_t(kBefore)})
+    for (size_t vi : {size_t(kDefault), size_t(kBefore), size_t(kDefaultR2)})
         for (int age = recover[base_of(vi)]; age <= kAges; ++age) {
             const double geo_steady = mean(all[base_of(vi)].steady);
             std::vector<double> s;
@@ -208,12 +243,18 @@ TEST_CASE("stability_sample: cold start and disocclusion - the hybrid against ge
         }
     INFO("age from which the revealed pixels are within 10 % of their own steady error: default " << recover[kDefault]
          << ", before " << recover[kBefore] << ", talk's " << recover[kTalk] << ", geometric " << recover[kGeometric]
-         << ", geometric h20 " << recover[kGeometric20] << " (" << kAges + 1 << ": not within " << kAges << ")");
+         << ", geometric h20 " << recover[kGeometric20] << "; at 2 px: default " << recover[kDefaultR2] << ", geometric "
+         << recover[kGeometricR2] << " (" << kAges + 1 << ": not within " << kAges << ")");
     std::printf("%srevealed pixels within 10 %% of their own steady error from age: default %d, "
-                "before %d, talk's %d, geometric %d, geometric h20 %d (%d: not by age %d)\n",
-                recover[kDefault] <= recover[kGeometric] ? "" : "KNOWN FAILURE (not counted): ",
-                recover[kDefault], recover[kBefore], recover[kTalk], recover[kGeometric], recover[kGeometric20], kAges + 1, kAges);
+                "before %d, talk's %d, geometric %d, geometric h20 %d, similarity alone %d; at 2 px: default %d, "
+                "geometric %d, similarity alone %d (%d: not by age %d)\n",
+                recover[kDefault] <= recover[kGeometric] && recover[kDefaultR2] <= recover[kGeometricR2]
+                    ? "" : "KNOWN FAILURE (not counted): ",
+                recover[kDefault], recover[kBefore], recover[kTalk], recover[kGeometric], recover[kGeometric20],
+                recover[kSimilarity], recover[kDefaultR2], recover[kGeometricR2], recover[kSimilarityR2], kAges + 1, kAges);
     CHECK_NOFAIL(recover[kDefault] <= recover[kGeometric]);
     CHECK_NOFAIL(recover[kBefore] <= recover[kGeometric20]);
+    CHECK_NOFAIL(recover[kDefaultR2] <= recover[kGeometricR2]);
     CHECK(recover[kGeometric] <= kAges);
+    CHECK(recover[kGeometricR2] <= kAges);
 }
