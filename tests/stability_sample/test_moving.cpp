@@ -18,7 +18,10 @@
 //    the similarity alone (+0.001) and the visibility-change reduction (-0.001) hold. Asserted,
 //    at the issue's disocclusion margin: the default with the visibility-change reduction and
 //    the previous default are at most 0.02 SMAPE worse than geometric (the default without the
-//    rise, +0.018 +- 0.002, is too close to that margin to assert it).
+//    rise, +0.018 +- 0.002, is too close to that margin to assert it). Also at the talk's radius
+//    share (2 px; the default 30 px span a third of this 96-pixel-wide image): geometric, the
+//    similarity alone and the default; the default at most 0.02 worse than geometric at 2 px is
+//    asserted, "no worse" reported (measured 2026-12-25: +0.004, a KNOWN FAILURE).
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
@@ -31,7 +34,9 @@
 //    measured; bounded: during the pan the hybrid's glossy SMAPE is at most geometric's + 0.02.
 //    Its lag itself is larger than geometric's (it has more to lose; measured 2026-12-24: the
 //    default 0.048 against 0.020, the talk's 0.071): reported, "lag <= geometric's lag + 0.02" is a KNOWN
-//    FAILURE (CHECK_NOFAIL).
+//    FAILURE (CHECK_NOFAIL). The same at 2 px (the talk's radius share), each against geometric
+//    at 2 px: the default's bound asserted; the talk's version exceeds it there (measured
+//    2026-12-25: 0.229 against 0.175), reported.
 #include "stability_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -88,6 +93,12 @@ TEST_CASE("stability_sample: moving occluder - no pdfsim mode is worse than geom
         {"default, visibility change 0", "--method hybrid --visibility-change-factor 0", 0, true, false},
         {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20", 1, false, false},
         {"hybrid lobe N0=20 h20 (before)", "--method hybrid --n0 20 --history-cap 20", 1, true, false},
+        // The talk's radius share (its 30 px at 1920 wide are 1.5 px at 96): the default 30 px span
+        // a third of this image, which exaggerates the geometric test's leak. Measured 2026-12-25:
+        // the default +0.004 over geometric there (reported; at most 0.02 asserted).
+        {"geometric 2 px", "--method geometric --radius 2", 9, false, false},
+        {"pdfsim 2 px", "--method pdfsim --radius 2", 9, false, false},
+        {"default 2 px", "--method hybrid --radius 2", 9, true, false},
     };
     std::vector<std::vector<double>> changed, brightened, darkened;
     long pixels = 0;
@@ -112,6 +123,7 @@ TEST_CASE("stability_sample: moving occluder - no pdfsim mode is worse than geom
         std::printf("moving occluder %-28s smape_changed %s (brightened %s, darkened %s)\n", variants[i].name,
                     describe(changed[i]).c_str(), describe(brightened[i]).c_str(), describe(darkened[i]).c_str());
     for (size_t i = 3; i < std::size(variants); ++i) {
+        if (variants[i].base == i) continue;  // a geometric baseline
         const std::vector<double> d = minus(changed[i], changed[variants[i].base]);
         const bool holds = mean(d) <= 2.0 * standard_error(d);
         std::printf("moving occluder %-28s minus %s %s%s\n", variants[i].name, variants[variants[i].base].name,
@@ -147,13 +159,25 @@ TEST_CASE("stability_sample: moving light - the count reduction shortens the lag
 
 TEST_CASE("stability_sample: camera over a glossy floor - the lobes' lag is measured and bounded", "[stability_sample][gpu]") {
     // (N0 = 1 with history cap 20 is left out for time: measured 0.302 +- 0.004 during the pan, lag 0.150 +- 0.006.)
-    const Variant variants[] = {
-        {"geometric", "--method geometric"},
-        {"hybrid lobe N0=4 h4 (default)", "--method hybrid"},
-        {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20"},
+    // Each variant with its geometric run (`base`, same radius); `bounded`: the pan error's bound is
+    // asserted (else reported). At the talk's radius share (2 px, see the moving-occluder case) the
+    // talk's version exceeds it (measured 2026-12-25: 0.229 against geometric's 0.175).
+    struct Mode {
+        const char* name;
+        const char* args;
+        size_t base;
+        bool bounded;
+    };
+    const Mode variants[] = {
+        {"geometric", "--method geometric", 0, false},
+        {"hybrid lobe N0=4 h4 (default)", "--method hybrid", 0, true},
+        {"hybrid M N0=20 h20 (talk)", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20", 0, true},
+        {"geometric 2 px", "--method geometric --radius 2", 3, false},
+        {"default 2 px", "--method hybrid --radius 2", 3, true},
+        {"talk 2 px", "--method hybrid --hybrid-count reservoir --n0 20 --history-cap 20 --radius 2", 3, false},
     };
     std::vector<std::vector<double>> pan, lag;
-    for (const Variant& v : variants) {
+    for (const Mode& v : variants) {
         std::vector<double> p, l;
         for (uint32_t seed : kSeeds) {
             Run r = run_traced("glossy_pan.json", v.args, 44, seed);
@@ -171,13 +195,22 @@ TEST_CASE("stability_sample: camera over a glossy floor - the lobes' lag is meas
         std::printf("glossy pan %-28s smape_glossy during the pan %s, lag (pan - still) %s\n", variants[i].name,
                     describe(pan[i]).c_str(), describe(lag[i]).c_str());
     for (size_t i = 1; i < std::size(variants); ++i) {
-        INFO(variants[i].name << ": pan " << describe(pan[i]) << " lag " << describe(lag[i]) << "; geometric pan "
-                              << describe(pan[0]) << " lag " << describe(lag[0]));
-        CHECK(mean(pan[i]) <= mean(pan[0]) + 0.02);
-        const bool lag_holds = mean(lag[i]) <= mean(lag[0]) + 0.02;
+        const size_t g = variants[i].base;
+        if (g == i) continue;  // a geometric baseline
+        INFO(variants[i].name << ": pan " << describe(pan[i]) << " lag " << describe(lag[i]) << "; " << variants[g].name
+                              << " pan " << describe(pan[g]) << " lag " << describe(lag[g]));
+        const bool pan_holds = mean(pan[i]) <= mean(pan[g]) + 0.02;
+        if (variants[i].bounded) CHECK(pan_holds);
+        else {
+            if (!pan_holds)
+                std::printf("glossy pan %-28s KNOWN FAILURE (not counted): pan %.4f > %s's %.4f + 0.02\n", variants[i].name,
+                            mean(pan[i]), variants[g].name, mean(pan[g]));
+            CHECK_NOFAIL(pan_holds);
+        }
+        const bool lag_holds = mean(lag[i]) <= mean(lag[g]) + 0.02;
         if (!lag_holds)
-            std::printf("glossy pan %-28s KNOWN FAILURE (not counted): lag %.4f > geometric's %.4f + 0.02\n", variants[i].name,
-                        mean(lag[i]), mean(lag[0]));
+            std::printf("glossy pan %-28s KNOWN FAILURE (not counted): lag %.4f > %s's %.4f + 0.02\n", variants[i].name,
+                        mean(lag[i]), variants[g].name, mean(lag[g]));
         CHECK_NOFAIL(lag_holds);
     }
 }
