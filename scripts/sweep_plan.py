@@ -76,6 +76,10 @@ VARIANTS = {
     # the method's authors' code, docs/sources.md): the initial pass reads one tile per 8x8 block
     # instead of the whole light set. The scaling part's light-count series runs it (`tiles`).
     "tiles": (["--light-tiles", "128"], ["geometric", "pdfsim", "hybrid"]),
+    # The visibility-change test (`vc0`) at the talk's radius share, with and without the
+    # dark-history test (docs/results.md "Stability where the methods fail").
+    "r2-vc0": (["--radius", "2", "--visibility-change-factor", "0"], ["hybrid"]),
+    "r2-vc0-dh-off": (["--radius", "2", "--visibility-change-factor", "0", "--dark-history-test", "off"], ["hybrid"]),
 }
 
 # presample: the light tiles' pass (variant "tiles" only; absent from the other runs' records).
@@ -124,6 +128,7 @@ def _modes():
                   variants=["talk", "before", "h20", "n0-8", "hard", "independent", "vc0", "rise0", "rise1.5", "rise3",
                             "dh-off", "dh-all"]),
             group(["contact"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2", "r4", "r8", "r15"]),
+
             group(["animated"], three, [("reuse", 1.0)], variants=["r2", "r4"]),
             group(["glossy"], three, [("reuse", 1.0)], variants=["r2", "r4"], seeds=[1]),
             group(["animated"], METHODS, [("reuse", 1.0)]),
@@ -136,6 +141,8 @@ def _modes():
             # 2 px, the talk's share of the image at 128 wide, with every normalization there.
             group(["detail"], METHODS, [("reuse", 1.0), ("reuse", 2.0)]),
             group(["detail"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2", "r2-dh-off", "r2-dh-all"]),
+            group(["contact", "animated", "detail"], ["hybrid"], [("reuse", 1.0)], variants=["r2-vc0", "r2-vc0-dh-off"]),
+            group(["glossy"], ["hybrid"], [("reuse", 1.0)], variants=["r2-vc0", "r2-vc0-dh-off"], seeds=[1]),
             group(["detail"], three, [("reuse", 1.0)], variants=["default", "r2"], norms=NORMALIZATIONS,
                   bcs=BIAS_CORRECTIONS, seeds=[1]),
         ],

@@ -82,9 +82,10 @@ def _interval(t):
 # (radius_table), and they stay out of the best-mode targets, which compare with geometric's
 # default radius.
 RADIUS_VARIANTS = {"r2": 2, "r4": 4, "r8": 8, "r15": 15}
-# Variants at another radius that also change a mode (the dark-history test off or everywhere):
+# Variants at another radius that also change a mode (the dark-history test off or everywhere, the
+# visibility-change test on):
 # kept out of the default radius's modes as well.
-RADIUS_MODE_VARIANTS = {"r2-dh-off": 2, "r2-dh-all": 2}
+RADIUS_MODE_VARIANTS = {"r2-dh-off": 2, "r2-dh-all": 2, "r2-vc0": 2, "r2-vc0-dh-off": 2}
 DEFAULT_RADIUS = 30
 
 

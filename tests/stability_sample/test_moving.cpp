@@ -21,7 +21,8 @@
 //    rise, +0.018 +- 0.002, is too close to that margin to assert it). Also at the talk's radius
 //    share (2 px; the default 30 px span a third of this 96-pixel-wide image): geometric, the
 //    similarity alone and the default; the default at most 0.02 worse than geometric at 2 px is
-//    asserted, "no worse" reported (measured 2026-12-25: +0.004, a KNOWN FAILURE).
+//    asserted, "no worse" reported (measured 2026-12-25: +0.004, a KNOWN FAILURE); the default
+//    with the visibility-change reduction at 2 px reported (measured: -0.003).
 //  - moving light (scenes/moving_light.json, the key light moves in frames 16..22): the moving-
 //    light count reduction (lambda 1000) against none (lambda 0), paired by seed: the mean SMAPE
 //    over frames 16..29 (the motion and 7 frames after) is lower with it by more than 3 standard
@@ -99,6 +100,7 @@ TEST_CASE("stability_sample: moving occluder - no pdfsim mode is worse than geom
         {"geometric 2 px", "--method geometric --radius 2", 9, false, false},
         {"pdfsim 2 px", "--method pdfsim --radius 2", 9, false, false},
         {"default 2 px", "--method hybrid --radius 2", 9, true, false},
+        {"default 2 px, vis. change 0", "--method hybrid --radius 2 --visibility-change-factor 0", 9, false, false},
     };
     std::vector<std::vector<double>> changed, brightened, darkened;
     long pixels = 0;
