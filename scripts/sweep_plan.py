@@ -80,6 +80,10 @@ VARIANTS = {
     # dark-history test (docs/results.md "Stability where the methods fail").
     "r2-vc0": (["--radius", "2", "--visibility-change-factor", "0"], ["hybrid"]),
     "r2-vc0-dh-off": (["--radius", "2", "--visibility-change-factor", "0", "--dark-history-test", "off"], ["hybrid"]),
+    # The history rise off and at 3 at the talk's radius share (every method uses the rise; each is
+    # compared with geometric at the same ratio, sweep_targets.darkening_by_rise).
+    "r2-rise0": (["--radius", "2", "--history-rise-ratio", "0"], ["geometric", "pdfsim", "hybrid"]),
+    "r2-rise3": (["--radius", "2", "--history-rise-ratio", "3"], ["geometric", "pdfsim", "hybrid"]),
 }
 
 # presample: the light tiles' pass (variant "tiles" only; absent from the other runs' records).
@@ -142,6 +146,9 @@ def _modes():
             group(["detail"], METHODS, [("reuse", 1.0), ("reuse", 2.0)]),
             group(["detail"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2", "r2-dh-off", "r2-dh-all"]),
             group(["contact", "animated", "detail"], ["hybrid"], [("reuse", 1.0)], variants=["r2-vc0", "r2-vc0-dh-off"]),
+            group(["detail", "contact"], three, [("reuse", 1.0), ("reuse", 2.0)], variants=["r2-rise0", "r2-rise3"]),
+            group(["animated"], three, [("reuse", 1.0)], variants=["r2-rise0", "r2-rise3"]),
+            group(["glossy"], three, [("reuse", 1.0)], variants=["r2-rise0", "r2-rise3"], seeds=[1]),
             group(["glossy"], ["hybrid"], [("reuse", 1.0)], variants=["r2-vc0", "r2-vc0-dh-off"], seeds=[1]),
             group(["detail"], three, [("reuse", 1.0)], variants=["default", "r2"], norms=NORMALIZATIONS,
                   bcs=BIAS_CORRECTIONS, seeds=[1]),

@@ -83,9 +83,10 @@ def _interval(t):
 # default radius.
 RADIUS_VARIANTS = {"r2": 2, "r4": 4, "r8": 8, "r15": 15}
 # Variants at another radius that also change a mode (the dark-history test off or everywhere, the
-# visibility-change test on):
+# visibility-change test on, the history rise off or at 3):
 # kept out of the default radius's modes as well.
-RADIUS_MODE_VARIANTS = {"r2-dh-off": 2, "r2-dh-all": 2, "r2-vc0": 2, "r2-vc0-dh-off": 2}
+RADIUS_MODE_VARIANTS = {"r2-dh-off": 2, "r2-dh-all": 2, "r2-vc0": 2, "r2-vc0-dh-off": 2, "r2-rise0": 2,
+                        "r2-rise3": 2}
 DEFAULT_RADIUS = 30
 
 
@@ -171,6 +172,29 @@ def contact_bias(rows):
             res[m + "_best"] = (abs(best["bias_contact"]) / abs(g["bias_contact"]) if g["bias_contact"] else None,
                                 _mode_name(best), best["bias_contact"])
     return res
+
+
+# The history rise ratio at the talk's radius share (sweep_plan's r2-rise0, r2 and r2-rise3): the
+# bright bias the lobe methods show at 2 rpp is mostly the rise's (docs/results.md "Targets").
+RISE_VARIANTS_R2 = (("r2-rise0", 0), ("r2", 2), ("r2-rise3", 3))
+
+
+def darkening_by_rise(rows, scene):
+    """The darkening target at 2 rpp at 2 px, per history rise ratio: each method's bias_contact
+    against geometric's at the same radius and rise ratio (1/M, no bias correction). A list of
+    dicts, one per rise ratio the sweep ran with a geometric row."""
+    out = []
+    for variant, ratio in RISE_VARIANTS_R2:
+        g = _default(rows, scene, "geometric", 2.0, variant=variant)
+        if not g or g["bias_contact"] is None:
+            continue
+        e = {"rise": ratio, "variant": variant, "geometric": g["bias_contact"]}
+        for m in ("pdfsim", "hybrid"):
+            d = _default(rows, scene, m, 2.0, variant=variant)
+            if d and d["bias_contact"] is not None:
+                e[m] = (d["bias_contact"], abs(d["bias_contact"]) / abs(g["bias_contact"]) if g["bias_contact"] else None)
+        out.append(e)
+    return out if len(out) > 1 else []
 
 
 def hybrid_break_even(rows):
@@ -360,6 +384,21 @@ def markdown(rows, srows, trows=(), nrows=()):
                                                           _verdict(v[0], 0.25)))
     else:
         L.append("not in this sweep")
+    for scene in ("contact", "detail"):
+        dr = darkening_by_rise(rows, scene)
+        if not dr:
+            continue
+        L += ["", "## Darkening at 2 rpp at 2 px (the talk's radius share), %s, by history rise ratio" % scene, "",
+              "Each method against geometric at the same radius and rise ratio (0: the rise off, the talk's temporal",
+              "merge; 2: the default); goal: |bias| <= 0.25 x geometric's.", "",
+              "| rise ratio | geometric bias_contact | pdfsim | abs / geometric's | verdict | hybrid | abs / geometric's | verdict |",
+              "|---|---|---|---|---|---|---|---|"]
+        for e in dr:
+            cells = []
+            for m in ("pdfsim", "hybrid"):
+                v = e.get(m)
+                cells += ["%+.4f" % v[0], _f(v[1]), _verdict(v[1], 0.25)] if v else ["-", "-", "-"]
+            L.append("| %d (`%s`) | %+.4f | %s |" % (e["rise"], e["variant"], e["geometric"], " | ".join(cells)))
     for scene in ("contact", "detail"):
         L += _radius_section(rows, scene)
     reach, g2, curve = hybrid_break_even(rows)

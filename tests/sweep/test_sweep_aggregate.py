@@ -277,6 +277,30 @@ class TargetsTest(unittest.TestCase):
         self.assertIn("## The spatial radius (detail,", md)
         self.assertNotIn("## The spatial radius (contact,", md)
 
+    def test_darkening_by_rise_at_the_talks_share(self):
+        # Each rise ratio's lobe methods against geometric at the same ratio and radius, never against
+        # another ratio's geometric; the rise variants stay out of the default radius's best modes.
+        R = self.row
+        rows = [R("geometric", 2.0, 0.3, bias_contact=-0.4), R("pdfsim", 2.0, 0.25, bias_contact=0.3),
+                R("geometric", 2.0, 0.2, bias_contact=-0.2, variant="r2"), R("pdfsim", 2.0, 0.1, bias_contact=0.1, variant="r2"),
+                R("hybrid", 2.0, 0.1, bias_contact=0.08, variant="r2"),
+                R("geometric", 2.0, 0.2, bias_contact=-0.4, variant="r2-rise0"),
+                R("pdfsim", 2.0, 0.1, bias_contact=-0.04, variant="r2-rise0"),
+                R("hybrid", 2.0, 0.1, bias_contact=0.2, variant="r2-rise0")]
+        d = targets.darkening_by_rise(rows, "contact")
+        self.assertEqual([e["rise"] for e in d], [0, 2])
+        self.assertAlmostEqual(d[0]["pdfsim"][1], 0.1)
+        self.assertAlmostEqual(d[0]["hybrid"][1], 0.5)
+        self.assertAlmostEqual(d[1]["pdfsim"][1], 0.5)
+        self.assertAlmostEqual(d[1]["hybrid"][1], 0.4)
+        self.assertAlmostEqual(targets.contact_bias(rows)["pdfsim_best"][0], 0.75)  # the default radius only
+        md = targets.markdown(rows, [])
+        self.assertIn("| 0 (`r2-rise0`) | -0.4000 | -0.0400 | 0.100 | met |", md)
+        self.assertEqual(targets.darkening_by_rise(rows, "detail"), [])
+        for v, ratio in targets.RISE_VARIANTS_R2:  # the plan's knobs say the same ratio
+            if v != "r2":
+                self.assertEqual(plan.VARIANTS[v][0], ["--radius", "2", "--history-rise-ratio", str(ratio)])
+
     def test_frame_time_from_the_timing_part(self):
         rows = [self.row("geometric", 1.0, 0.4, ms=10.0), self.row("hybrid", 1.0, 0.3, ms=30.0)]
         trows = [dict(scene="contact", method="geometric", rpp=1.0, ms_frame=8.0, ms_spatial=4.0, seeds=4),
