@@ -140,10 +140,12 @@ struct PdfsimParams
                                     // there, the pixel's visibility changed: the lobe history (count and weight sum)
                                     // is scaled by it before this frame's update, so the hybrid's blend falls back to
                                     // the geometric test; 0 restarts the lobe (uniform, count 1 after the update,
-                                    // c = 0). At most one shadow ray per pixel (0.01 to 0.07 per pixel measured on the
-                                    // sample's scenes), none extra when bias correction already traced it [design
-                                    // model; measured on the sample, docs/math.md s.7, docs/results.md "Stability
-                                    // where the methods fail"]
+                                    // c = 0). At most one shadow ray per pixel (0.01 to 0.10 per pixel measured on the
+                                    // sample's scenes), none extra when bias correction already traced it. At the
+                                    // talk's radius share 0 wins on moving occluders and glossy camera motion and
+                                    // loses where penumbrae are dense (docs/integration.md "Tuning the temporal
+                                    // options") [design model; measured on the sample, docs/math.md s.7,
+                                    // docs/results.md "Stability where the methods fail"]
     pdfsim_float history_rise_ratio;  // r >= 1, or 0 (off: the talk's behaviour); default 2. With visibility reuse,
                                     // 1/M and bias correction off: where this frame's sample contributes p^(y) W at the
                                     // pixel more than r times the history's sample (its p^ at the current surface
@@ -153,8 +155,11 @@ struct PdfsimParams
                                     // its visible samples replace it within a few frames instead of about
                                     // history_cap. No ray; no effect at r >= history_cap. Values below 1 or not
                                     // finite turn it off; the unbiased modes (pairwise, bias correction) ignore
-                                    // it. Its cost: some brightening of static penumbrae. Measured on the sample
-                                    // and the CPU scene, docs/math.md s.7 "History rise" and s.10 [chosen here]
+                                    // it. Its cost: some brightening of static penumbrae (at the talk's radius
+                                    // share 1-2 % more SMAPE on static scenes and bright 2 rpp contact shadows; 3,
+                                    // or 0, for mostly static content: docs/integration.md "Tuning the temporal
+                                    // options"). Measured on the sample and the CPU scene, docs/math.md s.7
+                                    // "History rise" and s.10 [chosen here]
 };
 
 // One reservoir as stored per pixel: 16 bytes (see reservoir.h for the bit layout).
